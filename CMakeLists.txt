@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(pointguard VERSION 0.1.0 LANGUAGES C CXX)
+
+# Collision-avoiding whole-body pointing for humanoids, after Sugiura et al. (ASIMO).
+# One library per top-level folder; dependencies point downward only (ARCHITECTURE.md):
+#   control <- robot_sim <- app;  calibration <- datasets <- perception <- app.
+
+option(POINTGUARD_WERROR "Treat compiler warnings as errors" OFF)
+option(POINTGUARD_BUILD_TESTS "Build the tests and benchmarks" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# Warnings live on one interface target that every project target links privately.
+add_library(pointguard_warnings INTERFACE)
+add_library(pointguard::warnings ALIAS pointguard_warnings)
+target_compile_options(pointguard_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
+  -Wunused -Woverloaded-virtual -Wimplicit-fallthrough
+  $<$<BOOL:${POINTGUARD_WERROR}>:-Werror>)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
+find_package(apriltag REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(CycloneDDS REQUIRED)
+find_package(Threads REQUIRED)
+
+# Folders in dependency order, so that each sees the targets below it.
+foreach(folder control calibration datasets perception robot_sim app)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${folder}/CMakeLists.txt)
+    add_subdirectory(${folder})
+  endif()
+endforeach()
+
+if(POINTGUARD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,27 @@
+# app/: the `pointguard` CLI and its runtime (clocks, loop, threads, DDS bridge, recorder,
+# plots and videos). pointguard::app is the library; the binary adds one file per subcommand.
+
+file(GLOB_RECURSE POINTGUARD_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(pointguard_app STATIC ${POINTGUARD_APP_SOURCES})
+add_library(pointguard::app ALIAS pointguard_app)
+target_include_directories(pointguard_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pointguard_app
+  PUBLIC CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE pointguard::warnings)
+foreach(lib control calibration datasets perception robot_sim)
+  if(TARGET pointguard::${lib})
+    target_link_libraries(pointguard_app PUBLIC pointguard::${lib})
+  endif()
+endforeach()
+
+# DDS: IDL generation and the Cyclone DDS bridge (app/dds/dds.cmake adds to pointguard_app).
+include(${CMAKE_CURRENT_SOURCE_DIR}/dds/dds.cmake OPTIONAL)
+
+# Each file in commands/ registers one subcommand from a static initialiser, so they are
+# compiled into the executable itself (a static library would drop them at link time).
+file(GLOB POINTGUARD_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
+add_executable(pointguard main.cpp ${POINTGUARD_COMMAND_SOURCES})
+target_compile_definitions(pointguard PRIVATE
+  POINTGUARD_VERSION="${PROJECT_VERSION}"
+  POINTGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(pointguard PRIVATE pointguard::app pointguard::warnings)

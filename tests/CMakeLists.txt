@@ -1,0 +1,61 @@
+# Test suites mirror the source tree: tests/<folder>/ tests <folder>/.
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(fcl QUIET)  # differential tests and benchmarks against FCL
+include(GoogleTest)
+
+# Every test and benchmark talks DDS over loopback only, whatever the caller's environment.
+set(POINTGUARD_DDS_LOOPBACK_URI "file://${PROJECT_SOURCE_DIR}/app/dds/cyclonedds-loopback.xml")
+set(POINTGUARD_TEST_ENV
+  "CYCLONEDDS_URI=${POINTGUARD_DDS_LOOPBACK_URI}"
+  "POINTGUARD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# pointguard_add_gtest(NAME SOURCES a.cpp b.cpp LIBS pointguard::control [LABELS x])
+# One ctest entry per TEST(); binaries land in build/bin/tests.
+function(pointguard_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main pointguard::warnings)
+  target_compile_definitions(${name} PRIVATE
+    POINTGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    POINTGUARD_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin/tests)
+  gtest_discover_tests(${name}
+    TEST_PREFIX "${name}."
+    DISCOVERY_TIMEOUT 120
+    PROPERTIES ENVIRONMENT "${POINTGUARD_TEST_ENV}" LABELS "${ARG_LABELS}")
+endfunction()
+
+# pointguard_add_benchmark(NAME SOURCES a.cpp LIBS ...): build/bin/bench/bench_NAME, run by `make bench`.
+function(pointguard_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(bench_${name} ${ARG_SOURCES})
+  target_link_libraries(bench_${name} PRIVATE ${ARG_LIBS} benchmark::benchmark pointguard::warnings)
+  target_compile_definitions(bench_${name} PRIVATE
+    POINTGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    POINTGUARD_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set_target_properties(bench_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin/bench)
+endfunction()
+
+# pointguard_add_cli_test(NAME COMMAND args... [WILL_FAIL] [PASS_REGEX re]): runs build/bin/pointguard.
+function(pointguard_add_cli_test name)
+  cmake_parse_arguments(ARG "WILL_FAIL" "PASS_REGEX;FAIL_REGEX" "COMMAND" ${ARGN})
+  add_test(NAME cli.${name} COMMAND $<TARGET_FILE:pointguard> ${ARG_COMMAND}
+           WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  set_tests_properties(cli.${name} PROPERTIES ENVIRONMENT "${POINTGUARD_TEST_ENV}")
+  if(ARG_WILL_FAIL)
+    set_tests_properties(cli.${name} PROPERTIES WILL_FAIL TRUE)
+  endif()
+  if(ARG_PASS_REGEX)
+    set_tests_properties(cli.${name} PROPERTIES PASS_REGULAR_EXPRESSION "${ARG_PASS_REGEX}")
+  endif()
+  if(ARG_FAIL_REGEX)
+    set_tests_properties(cli.${name} PROPERTIES FAIL_REGULAR_EXPRESSION "${ARG_FAIL_REGEX}")
+  endif()
+endfunction()
+
+foreach(folder control calibration datasets perception robot_sim app regression)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
+    add_subdirectory(${folder})
+  endif()
+endforeach()
