@@ -34,6 +34,28 @@ find_package(CLI11 REQUIRED)
 find_package(CycloneDDS REQUIRED)
 find_package(Threads REQUIRED)
 
+# pointguard_add_library(FOLDER DEPENDS a b ... [DEFINITIONS X=1 ...]): the library of one top-level folder,
+# pointguard::FOLDER, from FOLDER/src/**.cpp with public headers in FOLDER/include/.
+# A folder with no sources yet is an interface target, so dependents configure already.
+function(pointguard_add_library folder)
+  cmake_parse_arguments(ARG "" "" "DEPENDS;DEFINITIONS" ${ARGN})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${folder}/src/*.cpp)
+  if(sources)
+    add_library(pointguard_${folder} STATIC ${sources})
+    set(scope PUBLIC)
+    target_link_libraries(pointguard_${folder} PRIVATE pointguard::warnings)
+  else()
+    add_library(pointguard_${folder} INTERFACE)
+    set(scope INTERFACE)
+  endif()
+  add_library(pointguard::${folder} ALIAS pointguard_${folder})
+  target_include_directories(pointguard_${folder} ${scope} ${PROJECT_SOURCE_DIR}/${folder}/include)
+  target_link_libraries(pointguard_${folder} ${scope} ${ARG_DEPENDS})
+  if(ARG_DEFINITIONS)
+    target_compile_definitions(pointguard_${folder} ${scope} ${ARG_DEFINITIONS})
+  endif()
+endfunction()
+
 # Folders in dependency order, so that each sees the targets below it.
 foreach(folder control calibration datasets perception robot_sim app)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${folder}/CMakeLists.txt)

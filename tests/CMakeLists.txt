@@ -54,7 +54,7 @@ function(pointguard_add_cli_test name)
   endif()
 endfunction()
 
-foreach(folder control calibration datasets perception robot_sim app regression)
+foreach(folder control calibration datasets perception robot_sim app regression bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
     add_subdirectory(${folder})
   endif()

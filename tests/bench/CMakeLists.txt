@@ -1,0 +1,11 @@
+# Google Benchmark binaries: every <name>_bench.cpp becomes build/bin/bench/bench_<name>.
+file(GLOB POINTGUARD_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(source ${POINTGUARD_BENCHES})
+  get_filename_component(stem ${source} NAME_WE)
+  string(REGEX REPLACE "_bench$" "" name ${stem})
+  pointguard_add_benchmark(${name} SOURCES ${source} LIBS pointguard::app)
+  if(fcl_FOUND)
+    target_link_libraries(bench_${name} PRIVATE fcl)
+    target_compile_definitions(bench_${name} PRIVATE POINTGUARD_HAVE_FCL=1)
+  endif()
+endforeach()
