@@ -1,2 +1,2 @@
 # calibration/: stereo camera model, AprilTag family and detector wrappers, calibration boards and algorithms, calibration file I/O.
-pointguard_add_library(calibration DEPENDS Eigen3::Eigen ${OpenCV_LIBS} apriltag::apriltag yaml-cpp nlohmann_json::nlohmann_json)
+pointguard_add_library(calibration DEPENDS Eigen3::Eigen ${OpenCV_LIBS} apriltag::apriltag apriltag::apriltag-utils yaml-cpp nlohmann_json::nlohmann_json)

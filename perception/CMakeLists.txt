@@ -1,2 +1,2 @@
 # perception/: frame sources (dataset, camera, sim), AprilTag stereo detection, triangulation, tracking.
-pointguard_add_library(perception DEPENDS pointguard::calibration pointguard::datasets apriltag::apriltag ${OpenCV_LIBS})
+pointguard_add_library(perception DEPENDS pointguard::calibration pointguard::datasets apriltag::apriltag apriltag::apriltag-utils ${OpenCV_LIBS})
