@@ -3,3 +3,10 @@ file(GLOB POINTGUARD_PERCEPTION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 if(POINTGUARD_PERCEPTION_TESTS)
   pointguard_add_gtest(perception_tests SOURCES ${POINTGUARD_PERCEPTION_TESTS} LIBS pointguard::app GTest::gmock)
 endif()
+
+# The `detect` command prints one JSON line per image with the tags it found.
+pointguard_add_cli_test(detect_prints_json_line
+  COMMAND detect ${PROJECT_SOURCE_DIR}/tests/perception/data/apriltag-upstream/34139872896_defdb2f8d9_c.jpg
+  PASS_REGEX "\"detections\":\\[\\{\"center\":\\[[0-9.]+,[0-9.]+\\],\"corners\":\\[\\[")
+pointguard_add_cli_test(detect_missing_image_fails
+  COMMAND detect ${PROJECT_SOURCE_DIR}/tests/perception/data/no-such-image.png WILL_FAIL)

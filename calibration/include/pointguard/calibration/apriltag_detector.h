@@ -1,0 +1,74 @@
+#pragma once
+// A single-image AprilTag detector: an RAII wrapper over libapriltag's apriltag_detector_t.
+// One detector per thread (libapriltag's detector is not re-entrant); each owns its family.
+//
+// Pixel convention: libapriltag's own, i.e. exactly the numbers apriltag_detection_t holds
+// (the upstream reference files compare against those), in the coordinates of the full image
+// even when a sub-window is searched.
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+struct apriltag_detector;
+
+namespace pointguard::calibration {
+
+class TagFamily;
+
+// Detector settings. The defaults are libapriltag's own (apriltag_detector_create() and
+// apriltag_detector_add_family()); a test checks that they stay equal.
+struct AprilTagDetectorSettings {
+  std::string family = "tag36h11";  // see TagFamily for the supported names
+  float quad_decimate = 2.0f;       // quad search on an image decimated by this factor (>= 1)
+  float quad_sigma = 0.0f;          // Gaussian blur of the segmented image [px]; 0 = none
+  bool refine_edges = true;         // snap quad edges to strong gradients at full resolution
+  double decode_sharpening = 0.25;  // sharpening of the sampled payload (dimensionless)
+  int nthreads = 1;                 // worker threads inside one detection call
+  int max_hamming = 2;              // bits the decoder may correct (0..3; 3 needs much memory)
+};
+
+// Throws std::invalid_argument naming the field and the value when a setting is out of range.
+void ValidateAprilTagDetectorSettings(const AprilTagDetectorSettings& settings);
+
+// One decoded tag.
+// Invariant: corners_px wind the way libapriltag returns them (apriltag_detection_t::p: the
+// tag's (-1,1), (1,1), (1,-1), (-1,-1) corners of its homography), and center_px is the
+// image of the tag centre under that homography.
+struct TagDetection {
+  std::string family;
+  int id = -1;
+  int hamming = 0;                           // corrected bits
+  double decision_margin = 0;                // mean |bit intensity - threshold| [grey levels]
+  Eigen::Vector2d center_px = Eigen::Vector2d::Zero();
+  std::array<Eigen::Vector2d, 4> corners_px{};
+};
+
+class AprilTagDetector {
+ public:
+  // Throws std::invalid_argument on invalid settings (family name, ranges).
+  explicit AprilTagDetector(const AprilTagDetectorSettings& settings = {});
+  ~AprilTagDetector();
+  AprilTagDetector(const AprilTagDetector&) = delete;
+  AprilTagDetector& operator=(const AprilTagDetector&) = delete;
+  AprilTagDetector(AprilTagDetector&&) noexcept;
+  AprilTagDetector& operator=(AprilTagDetector&&) noexcept;
+
+  const AprilTagDetectorSettings& settings() const { return settings_; }
+
+  // Detects tags in a CV_8UC1 image (any step; no copy is made). An empty image, or one of
+  // another type, gives no detections: it is the caller's job to convert to grey.
+  std::vector<TagDetection> Detect(const cv::Mat& grey);
+  // Detects only inside `window` (clipped to the image); coordinates stay those of `grey`.
+  std::vector<TagDetection> Detect(const cv::Mat& grey, const cv::Rect& window);
+
+ private:
+  AprilTagDetectorSettings settings_;
+  std::unique_ptr<TagFamily> family_;
+  apriltag_detector* detector_ = nullptr;
+};
+
+}  // namespace pointguard::calibration

@@ -1,0 +1,108 @@
+#include "pointguard/calibration/apriltag_detector.h"
+
+#include <apriltag/apriltag.h>
+#include <apriltag/common/zarray.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include "pointguard/calibration/apriltag_family.h"
+
+namespace pointguard::calibration {
+
+void ValidateAprilTagDetectorSettings(const AprilTagDetectorSettings& settings) {
+  auto fail = [](const std::string& field, const std::string& value, const std::string& rule) {
+    throw std::invalid_argument("apriltag detector: " + field + ": " + value + " " + rule);
+  };
+  if (!(std::isfinite(settings.quad_decimate) && settings.quad_decimate >= 1.0f)) {
+    fail("quad_decimate", std::to_string(settings.quad_decimate), "must be >= 1");
+  }
+  if (!(std::isfinite(settings.quad_sigma) && settings.quad_sigma >= 0.0f)) {
+    fail("quad_sigma", std::to_string(settings.quad_sigma), "must be >= 0");
+  }
+  if (!(std::isfinite(settings.decode_sharpening) && settings.decode_sharpening >= 0.0)) {
+    fail("decode_sharpening", std::to_string(settings.decode_sharpening), "must be >= 0");
+  }
+  if (settings.nthreads < 1 || settings.nthreads > 64) {
+    fail("nthreads", std::to_string(settings.nthreads), "must be in 1..64");
+  }
+  if (settings.max_hamming < 0 || settings.max_hamming > 3) {
+    fail("max_hamming", std::to_string(settings.max_hamming), "must be in 0..3");
+  }
+}
+
+AprilTagDetector::AprilTagDetector(const AprilTagDetectorSettings& settings)
+    : settings_(settings) {
+  ValidateAprilTagDetectorSettings(settings_);
+  // libapriltag keeps per-detector decode tables inside the family: one family per detector.
+  family_ = std::make_unique<TagFamily>(settings_.family);
+  detector_ = apriltag_detector_create();
+  if (detector_ == nullptr) throw std::runtime_error("apriltag_detector_create failed");
+  detector_->quad_decimate = settings_.quad_decimate;
+  detector_->quad_sigma = settings_.quad_sigma;
+  detector_->refine_edges = settings_.refine_edges;
+  detector_->decode_sharpening = settings_.decode_sharpening;
+  detector_->nthreads = settings_.nthreads;
+  apriltag_detector_add_family_bits(detector_, family_->raw(), settings_.max_hamming);
+}
+
+AprilTagDetector::~AprilTagDetector() {
+  if (detector_ != nullptr) apriltag_detector_destroy(detector_);
+}
+
+AprilTagDetector::AprilTagDetector(AprilTagDetector&& other) noexcept
+    : settings_(std::move(other.settings_)),
+      family_(std::move(other.family_)),
+      detector_(std::exchange(other.detector_, nullptr)) {}
+
+AprilTagDetector& AprilTagDetector::operator=(AprilTagDetector&& other) noexcept {
+  if (this != &other) {
+    if (detector_ != nullptr) apriltag_detector_destroy(detector_);
+    settings_ = std::move(other.settings_);
+    family_ = std::move(other.family_);
+    detector_ = std::exchange(other.detector_, nullptr);
+  }
+  return *this;
+}
+
+std::vector<TagDetection> AprilTagDetector::Detect(const cv::Mat& grey) {
+  return Detect(grey, cv::Rect(0, 0, grey.cols, grey.rows));
+}
+
+std::vector<TagDetection> AprilTagDetector::Detect(const cv::Mat& grey, const cv::Rect& window) {
+  std::vector<TagDetection> detections;
+  if (detector_ == nullptr || grey.empty() || grey.type() != CV_8UC1) return detections;
+  const cv::Rect clipped = window & cv::Rect(0, 0, grey.cols, grey.rows);
+  // libapriltag needs a few pixels to fit a quad at all; tinier windows cannot hold a tag.
+  if (clipped.width < 8 || clipped.height < 8) return detections;
+  const cv::Mat view = grey(clipped);
+  // libapriltag reads the pixels in place (it never writes to the input image).
+  image_u8_t image{.width = view.cols,
+                   .height = view.rows,
+                   .stride = static_cast<int32_t>(view.step[0]),
+                   .buf = view.data};
+  zarray_t* found = apriltag_detector_detect(detector_, &image);
+  if (found == nullptr) return detections;
+  const int count = zarray_size(found);
+  detections.reserve(static_cast<std::size_t>(count));
+  const Eigen::Vector2d offset(clipped.x, clipped.y);
+  for (int i = 0; i < count; ++i) {
+    apriltag_detection_t* raw = nullptr;
+    zarray_get(found, i, &raw);
+    TagDetection& det = detections.emplace_back();
+    det.family = settings_.family;
+    det.id = raw->id;
+    det.hamming = raw->hamming;
+    det.decision_margin = raw->decision_margin;
+    det.center_px = Eigen::Vector2d(raw->c[0], raw->c[1]) + offset;
+    for (int k = 0; k < 4; ++k) {
+      det.corners_px[static_cast<std::size_t>(k)] =
+          Eigen::Vector2d(raw->p[k][0], raw->p[k][1]) + offset;
+    }
+  }
+  apriltag_detections_destroy(found);
+  return detections;
+}
+
+}  // namespace pointguard::calibration

@@ -1,0 +1,130 @@
+#include "pointguard/calibration/apriltag_detector.h"
+
+#include <apriltag/apriltag.h>
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "pointguard/calibration/apriltag_family.h"
+
+namespace pointguard::calibration {
+namespace {
+
+const char* const kUpstreamImage =
+    POINTGUARD_SOURCE_DIR "/tests/perception/data/apriltag-upstream/34139872896_defdb2f8d9_c.jpg";
+
+// A white image with tag36h11 `id` drawn with its outer black edge `edge_px` wide at (x, y).
+cv::Mat ImageWithTag(int id, int edge_px, int x, int y, cv::Size size = {320, 240}) {
+  const TagFamily family("tag36h11");
+  const cv::Mat bitmap = family.Bitmap(id);
+  const int cell = edge_px / family.width_at_border();
+  cv::Mat tag;
+  cv::resize(bitmap, tag, {}, cell, cell, cv::INTER_NEAREST);
+  cv::Mat image(size, CV_8UC1, cv::Scalar(255));
+  tag.copyTo(image(cv::Rect(x - cell, y - cell, tag.cols, tag.rows)));
+  return image;
+}
+
+TEST(AprilTagDetector, DefaultSettingsAreTheLibraryDefaults) {
+  apriltag_detector_t* reference = apriltag_detector_create();
+  const AprilTagDetectorSettings defaults;
+  EXPECT_EQ(defaults.family, "tag36h11");
+  EXPECT_EQ(defaults.quad_decimate, reference->quad_decimate);
+  EXPECT_EQ(defaults.quad_sigma, reference->quad_sigma);
+  EXPECT_EQ(defaults.refine_edges, reference->refine_edges);
+  EXPECT_EQ(defaults.decode_sharpening, reference->decode_sharpening);
+  EXPECT_EQ(defaults.nthreads, reference->nthreads);
+  EXPECT_EQ(defaults.max_hamming, 2) << "apriltag_detector_add_family corrects 2 bits";
+  apriltag_detector_destroy(reference);
+}
+
+TEST(AprilTagDetector, InvalidSettingsAreRejectedByName) {
+  AprilTagDetectorSettings settings;
+  settings.quad_decimate = 0.5f;
+  try {
+    AprilTagDetector detector(settings);
+    FAIL() << "expected quad_decimate 0.5 to be rejected";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("quad_decimate"), std::string::npos) << e.what();
+  }
+  settings = {};
+  settings.nthreads = 0;
+  EXPECT_THROW(AprilTagDetector{settings}, std::invalid_argument);
+  settings = {};
+  settings.family = "tag99h1";
+  EXPECT_THROW(AprilTagDetector{settings}, std::invalid_argument);
+}
+
+TEST(AprilTagDetector, SyntheticTagIsFoundWithItsIdAndCornersInLibraryOrder) {
+  const int edge = 80, x = 100, y = 60;
+  const cv::Mat image = ImageWithTag(42, edge, x, y);
+  AprilTagDetector detector;
+  const std::vector<TagDetection> detections = detector.Detect(image);
+  ASSERT_EQ(detections.size(), 1u) << "expected exactly the one drawn tag";
+  const TagDetection& det = detections[0];
+  EXPECT_EQ(det.id, 42);
+  EXPECT_EQ(det.family, "tag36h11");
+  EXPECT_EQ(det.hamming, 0);
+  EXPECT_GT(det.decision_margin, 50.0);
+  // The black square spans pixels [x, x + edge) and [y, y + edge). libapriltag winds
+  // (-1,1), (1,1), (1,-1), (-1,-1) of the tag, which is bottom-left, bottom-right, top-right,
+  // top-left in the image (y down); the exact sub-pixel convention is checked on real data.
+  const Eigen::Vector2d expected[4] = {{x, y + edge}, {x + edge, y + edge}, {x + edge, y}, {x, y}};
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_LT((det.corners_px[k] - expected[k]).norm(), 1.0)
+        << "corner " << k << " at " << det.corners_px[k].transpose() << ", expected near "
+        << expected[k].transpose();
+  }
+  EXPECT_LT((det.center_px - Eigen::Vector2d(x + edge / 2.0, y + edge / 2.0)).norm(), 1.0);
+}
+
+TEST(AprilTagDetector, WindowDetectionReportsFullImageCoordinates) {
+  const cv::Mat image = cv::imread(kUpstreamImage, cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(image.empty()) << kUpstreamImage;
+  AprilTagDetector detector;
+  const std::vector<TagDetection> full = detector.Detect(image);
+  ASSERT_FALSE(full.empty());
+  for (const TagDetection& tag : full) {
+    // A window aligned to the threshold tiles (8 px at decimation 2) sees the same quad.
+    const int x0 = (static_cast<int>(tag.center_px.x()) - 40) & ~7;
+    const int y0 = (static_cast<int>(tag.center_px.y()) - 40) & ~7;
+    const std::vector<TagDetection> in_window = detector.Detect(image, cv::Rect(x0, y0, 80, 80));
+    const TagDetection* match = nullptr;
+    for (const TagDetection& w : in_window) {
+      if ((w.center_px - tag.center_px).norm() < 2.0) match = &w;
+    }
+    ASSERT_NE(match, nullptr) << "tag at " << tag.center_px.transpose() << " not found in window";
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_LT((match->corners_px[k] - tag.corners_px[k]).norm(), 0.05)
+          << "corner " << k << " of the tag at " << tag.center_px.transpose();
+    }
+  }
+}
+
+TEST(AprilTagDetector, WindowIsClippedToTheImage) {
+  const cv::Mat image = ImageWithTag(3, 64, 200, 120);
+  AprilTagDetector detector;
+  const auto detections = detector.Detect(image, cv::Rect(150, 80, 1000, 1000));
+  ASSERT_EQ(detections.size(), 1u);
+  EXPECT_EQ(detections[0].id, 3);
+  EXPECT_TRUE(detector.Detect(image, cv::Rect(-50, -50, 20, 20)).empty())
+      << "a window outside the image holds no tag";
+}
+
+TEST(AprilTagDetector, EmptyOrNonGreyImageGivesNoDetections) {
+  AprilTagDetector detector;
+  EXPECT_TRUE(detector.Detect(cv::Mat()).empty());
+  cv::Mat colour;
+  cv::cvtColor(ImageWithTag(1, 64, 100, 100), colour, cv::COLOR_GRAY2BGR);
+  EXPECT_TRUE(detector.Detect(colour).empty()) << "colour input is the caller's to convert";
+}
+
+TEST(AprilTagDetector, MovedDetectorKeepsWorking) {
+  AprilTagDetector first;
+  AprilTagDetector second(std::move(first));
+  EXPECT_EQ(second.Detect(ImageWithTag(7, 64, 100, 80)).size(), 1u);
+}
+
+}  // namespace
+}  // namespace pointguard::calibration
