@@ -1,0 +1,114 @@
+#pragma once
+// The collision world: the robot's segments plus extra segments added at set-up (a grasped
+// object for the body schema, gaze-line capsules for occlusion avoidance), their current
+// poses in W, and the evaluation of segment pairs.
+//
+// Set-up (constructor, AddSegment, AddPair) allocates and may throw. Everything else runs in
+// the 200 Hz step: no allocation, no exceptions.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pointguard/control/distance.h"
+#include "pointguard/control/kinematics.h"
+#include "pointguard/control/robot_model.h"
+
+namespace pointguard::control {
+
+// The distance between two segments: the minimum over their primitive pairs.
+// Invariant: p_WA - p_WB = distance * nhat_BA_W, p_WA on segment a (fixed to link_a),
+// p_WB on segment b (fixed to link_b), as in SignedDistance.
+struct SegmentDistance {
+  int segment_a = -1;
+  int segment_b = -1;
+  int link_a = kWorld;
+  int link_b = kWorld;
+  double distance = 0.0;                            // m, negative when overlapping
+  Eigen::Vector3d p_WA = Eigen::Vector3d::Zero();    // m
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();    // m
+  Eigen::Vector3d nhat_BA_W = Eigen::Vector3d::UnitZ();
+};
+
+// The outcome of evaluating a pair list. Invariant: when num_evaluated > 0, `closest` is the
+// evaluated pair of smallest distance and near() holds every evaluated pair with distance <
+// threshold, in pair-list order (at most capacity(); `truncated` says some were dropped).
+class CollisionReport {
+ public:
+  explicit CollisionReport(int capacity = 64);  // allocates once
+  int num_evaluated = 0;  // pairs with both segments enabled
+  SegmentDistance closest;
+  bool truncated = false;
+  std::span<const SegmentDistance> near() const { return {near_.data(), static_cast<size_t>(num_near_)}; }
+  int capacity() const { return static_cast<int>(near_.size()); }
+
+ private:
+  friend class CollisionWorld;
+  std::vector<SegmentDistance> near_;
+  int num_near_ = 0;
+};
+
+class CollisionWorld {
+ public:
+  // Copies the model's segments and collision pairs, and reserves room for extra segments,
+  // their primitives and extra pairs, so that adding them never reallocates.
+  explicit CollisionWorld(const RobotModel& model, int extra_segments = 8,
+                          int extra_primitives = 32, int extra_pairs = 64);
+
+  // Set-up: adds a segment fixed to `link` (kWorld for W) with primitives in the segment frame
+  // S, which starts at the link frame (X_LS = identity). Returns its index. Throws
+  // std::runtime_error on a duplicate name, an unknown link or exhausted capacity.
+  int AddSegment(std::string_view name, int link, std::span<const Primitive> primitives,
+                 bool enabled = true);
+  // Set-up: appends a pair to the world's pair list. Throws on an unknown or equal index.
+  void AddPair(int a, int b);
+
+  int num_segments() const { return static_cast<int>(segments_.size()); }
+  int FindSegment(std::string_view name) const;  // -1 when unknown
+  const std::string& segment_name(int s) const { return segments_[static_cast<size_t>(s)].name; }
+  int segment_link(int s) const { return segments_[static_cast<size_t>(s)].link; }
+  bool enabled(int s) const { return segments_[static_cast<size_t>(s)].enabled; }
+  std::span<const SegmentPair> pairs() const { return pairs_; }
+
+  // Run time (no allocation, no exceptions; indices are asserted).
+  void SetEnabled(int s, bool enabled);
+  // Re-attaches segment s to another link (kWorld for W), e.g. a grasped object to a hand.
+  void SetLink(int s, int link);
+  // Moves segment s within its link: X_LS, e.g. the walking pattern placing a leg segment in B.
+  void SetSegmentPose(int s, const Eigen::Isometry3d& X_LS);
+  // Replaces primitive k of segment s (in the segment frame), e.g. a gaze line's ends.
+  void SetPrimitive(int s, int k, const Primitive& primitive_S);
+  int num_primitives(int s) const { return segments_[static_cast<size_t>(s)].count; }
+
+  // Recomputes every enabled segment's primitives in W from the link poses in ws.
+  void UpdatePoses(const KinematicsWorkspace& ws);
+  // The primitives of segment s in W as of the last UpdatePoses (for drawing and tests).
+  std::span<const Primitive> WorldPrimitives(int s) const;
+
+  // Distance between segments a and b at the last UpdatePoses (enabled or not).
+  SegmentDistance Distance(int a, int b) const;
+  // Evaluates `pairs` (skipping any with a disabled segment) into `report`.
+  void Evaluate(std::span<const SegmentPair> pairs, double threshold, CollisionReport& report) const;
+  // Evaluates the world's own pair list.
+  void Evaluate(double threshold, CollisionReport& report) const { Evaluate(pairs_, threshold, report); }
+
+ private:
+  struct Entry {
+    std::string name;
+    int link = kWorld;
+    int first = 0;  // index of the first primitive in primitives_S_ / primitives_W_
+    int count = 0;
+    bool enabled = true;
+    Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
+  };
+  int num_links_ = 0;
+  std::vector<Entry> segments_;
+  std::vector<Primitive> primitives_S_;  // in each segment's frame
+  std::vector<Primitive> primitives_W_;  // in W
+  std::vector<SegmentPair> pairs_;
+};
+
+}  // namespace pointguard::control
