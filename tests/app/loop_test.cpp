@@ -1,0 +1,173 @@
+#include "pointguard/app/runtime/periodic_loop.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <thread>
+#include <vector>
+
+#include "pointguard/app/runtime/clock.h"
+#include "pointguard/app/runtime/realtime.h"
+#include "runtime_alloc_counter.h"
+
+// Replaceable global allocation functions: count per thread, then allocate as usual.
+namespace {
+thread_local std::int64_t t_allocations = 0;
+void* CountedAllocate(std::size_t size) {
+  ++t_allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+}  // namespace
+void* operator new(std::size_t size) { return CountedAllocate(size); }
+void* operator new[](std::size_t size) { return CountedAllocate(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace pointguard::app {
+namespace testing {
+std::int64_t ThreadAllocations() { return t_allocations; }
+}  // namespace testing
+
+namespace {
+
+// A clock whose wake-ups come late by scripted amounts and whose time advances by the work
+// the tick function reports: overruns become deterministic.
+class ScriptedClock final : public Clock {
+ public:
+  explicit ScriptedClock(std::vector<std::int64_t> lateness_ns) : lateness_ns_(std::move(lateness_ns)) {}
+  std::int64_t NowNs() const override { return now_ns_; }
+  bool SleepUntilNs(std::int64_t deadline_ns) override {
+    const std::int64_t late = sleeps_ < lateness_ns_.size() ? lateness_ns_[sleeps_] : 0;
+    ++sleeps_;
+    now_ns_ = std::max(now_ns_, deadline_ns + late);
+    return true;
+  }
+  bool IsRealTime() const override { return false; }
+  void Work(std::int64_t ns) { now_ns_ += ns; }
+
+ private:
+  std::vector<std::int64_t> lateness_ns_;
+  std::size_t sleeps_ = 0;
+  std::int64_t now_ns_ = 0;
+};
+
+TEST(PeriodicLoop, LockstepTicksLandExactlyOnDeadlines) {
+  SimulatedClock clock(7);
+  PeriodicLoop loop(clock, {.period_ns = 5 * kNsPerMillisecond, .max_ticks = 400});
+  std::int64_t expected_tick = 0;
+  const LoopStats& stats = loop.Run([&](const TickInfo& tick) {
+    EXPECT_EQ(tick.tick, expected_tick);
+    EXPECT_EQ(tick.deadline_ns, 7 + (expected_tick + 1) * 5 * kNsPerMillisecond)
+        << "deadline k is start + (k + 1) periods";
+    EXPECT_EQ(tick.wake_ns, tick.deadline_ns) << "simulated time wakes exactly on time";
+    ++expected_tick;
+    return true;
+  });
+  EXPECT_EQ(stats.ticks, 400);
+  EXPECT_EQ(stats.deadline_misses, 0);
+  EXPECT_EQ(stats.lateness.max_ns(), 0);
+  EXPECT_EQ(clock.NowNs(), 7 + 400 * 5 * kNsPerMillisecond);
+}
+
+TEST(PeriodicLoop, OverrunsCountAsMissesAndWholeLostPeriodsAreSkipped) {
+  constexpr std::int64_t kPeriod = 1'000;
+  // Wake-ups: on time; 300 ns late; on time ...
+  ScriptedClock clock({0, 300, 0, 0, 0});
+  PeriodicLoop loop(clock, {.period_ns = kPeriod, .max_ticks = 5, .first_deadline_ns = kPeriod});
+  std::vector<TickInfo> seen;
+  // Work per tick: 500 (fits), 800 (300 late + 800 ends past the next release: miss),
+  // 3'500 (ends 2.5 periods later: a miss and 2 skipped releases), 100, 100.
+  const std::vector<std::int64_t> work = {500, 800, 3'500, 100, 100};
+  const LoopStats& stats = loop.Run([&](const TickInfo& tick) {
+    seen.push_back(tick);
+    clock.Work(work[static_cast<std::size_t>(tick.tick)]);
+    return true;
+  });
+  ASSERT_EQ(seen.size(), 5u);
+  EXPECT_EQ(seen[1].wake_ns - seen[1].deadline_ns, 300);
+  EXPECT_EQ(seen[2].release, 2) << "the late tick 1 overran into release 2, which runs late";
+  EXPECT_EQ(seen[2].wake_ns, 3'100) << "release 2 starts at once when its deadline passed";
+  EXPECT_EQ(seen[3].release, 5) << "tick 2 ended at 6'600: releases 3 and 4 are skipped";
+  EXPECT_EQ(seen[3].deadline_ns, 6'000);
+  EXPECT_EQ(stats.skipped_periods, 2);
+  EXPECT_EQ(stats.deadline_misses, 2 + 2) << "ticks 1 and 2 overran, plus 2 skipped releases";
+  EXPECT_EQ(stats.ticks, 5);
+  EXPECT_DOUBLE_EQ(stats.miss_fraction(), 4.0 / 7.0);
+  EXPECT_EQ(stats.lateness.max_ns(), 600) << "release 5 woke at 6'600, 600 late";
+}
+
+TEST(PeriodicLoop, StopFlagAndTickReturnValueEndTheLoop) {
+  SimulatedClock clock;
+  std::atomic<bool> stop{false};
+  PeriodicLoop loop(clock, {.period_ns = 10});
+  const LoopStats& stats = loop.Run(
+      [&](const TickInfo& tick) {
+        if (tick.tick == 9) stop.store(true);
+        return true;
+      },
+      stop);
+  EXPECT_EQ(stats.ticks, 10) << "the tick that raised the flag is the last one";
+
+  stop.store(false);
+  const LoopStats& again = loop.Run([](const TickInfo& tick) { return tick.tick < 4; }, stop);
+  EXPECT_EQ(again.ticks, 5) << "returning false ends the loop after that tick";
+}
+
+TEST(PeriodicLoop, RejectsANonPositivePeriod) {
+  SimulatedClock clock;
+  EXPECT_THROW(PeriodicLoop(clock, {.period_ns = 0}), std::invalid_argument);
+}
+
+TEST(PeriodicLoop, RealTimeTicksDoNotAllocate) {
+  SteadyClock clock;
+  PeriodicLoop loop(clock, {.period_ns = kNsPerMillisecond, .max_ticks = 50});
+  std::int64_t allocations_in_ticks = -1;
+  std::int64_t previous_deadline = 0;
+  bool deadlines_increase = true;
+  bool woke_after_deadline = true;
+  const std::int64_t before = testing::ThreadAllocations();
+  loop.Run([&](const TickInfo& tick) {
+    deadlines_increase = deadlines_increase && tick.deadline_ns > previous_deadline;
+    woke_after_deadline = woke_after_deadline && tick.wake_ns >= tick.deadline_ns;
+    previous_deadline = tick.deadline_ns;
+    return true;
+  });
+  allocations_in_ticks = testing::ThreadAllocations() - before;
+  EXPECT_EQ(allocations_in_ticks, 0) << "the loop must not allocate per tick";
+  EXPECT_EQ(loop.stats().ticks, 50);
+  EXPECT_TRUE(deadlines_increase);
+  EXPECT_TRUE(woke_after_deadline) << "clock_nanosleep(TIMER_ABSTIME) never returns early";
+  EXPECT_EQ(loop.stats().lateness.count(), 50);
+}
+
+TEST(Realtime, ReportsWhatWasGrantedAndWhy) {
+  // In a thread of its own, so the test runner keeps its scheduling class.
+  RealtimeReport report;
+  std::thread([&] {
+    report = ApplyRealtime({.fifo = true, .fifo_priority = 10, .lock_memory = false});
+    RevertRealtime(report);
+  }).join();
+  EXPECT_TRUE(report.fifo_requested);
+  EXPECT_FALSE(report.mlock_requested);
+  EXPECT_FALSE(report.mlock_granted);
+  EXPECT_EQ(report.fifo_granted, report.fifo_detail.empty())
+      << "a refusal carries its reason, a grant none: " << report.Describe();
+  const std::string line = report.Describe();
+  EXPECT_NE(line.find("SCHED_FIFO 10: "), std::string::npos) << line;
+  EXPECT_NE(line.find("mlockall: not requested"), std::string::npos) << line;
+}
+
+TEST(Realtime, AnOutOfRangePriorityIsRefusedWithTheRange) {
+  RealtimeReport report;
+  std::thread([&] { report = ApplyRealtime({.fifo = true, .fifo_priority = 500, .lock_memory = false}); }).join();
+  EXPECT_FALSE(report.fifo_granted);
+  EXPECT_NE(report.fifo_detail.find("outside [1, 99]"), std::string::npos) << report.fifo_detail;
+}
+
+}  // namespace
+}  // namespace pointguard::app
