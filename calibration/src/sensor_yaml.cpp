@@ -18,15 +18,8 @@ namespace {
 constexpr double kRigidTolerance = 1e-6;  // |R^T R - I|, |det R - 1|: EuRoC prints 12 digits
 
 Eigen::Isometry3d ReadPose(const YamlFile& file, const YAML::Node& root, const std::string& field) {
-  const YAML::Node node = file.Required(root, field);
-  if (!node.IsMap()) throw file.Error(field, "expected a map {cols, rows, data}");
-  const int rows = file.Int(node, field + ".rows");
-  const int cols = file.Int(node, field + ".cols");
-  if (rows != 4 || cols != 4) {
-    throw file.Error(field, std::to_string(rows) + "x" + std::to_string(cols) +
-                                " matrix, expected 4x4");
-  }
-  const std::vector<double> data = file.Doubles(node, field + ".data", 16);
+  int cols = 4;
+  const std::vector<double> data = file.Matrix(root, field, 4, &cols);
   Eigen::Matrix4d T;
   for (int i = 0; i < 16; ++i) T(i / 4, i % 4) = data[static_cast<std::size_t>(i)];
   const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();

@@ -112,4 +112,19 @@ std::vector<double> YamlFile::Doubles(const YAML::Node& node, const std::string&
   return numbers;
 }
 
+std::vector<double> YamlFile::Matrix(const YAML::Node& node, const std::string& field, int rows,
+                                     int* cols) const {
+  const YAML::Node matrix = Required(node, field);
+  if (!matrix.IsMap()) throw Error(field, "expected a map {rows, cols, data}");
+  const int file_rows = Int(matrix, field + ".rows");
+  const int file_cols = Int(matrix, field + ".cols");
+  if (file_rows != rows || (*cols >= 0 && file_cols != *cols) || file_cols < 1) {
+    throw Error(field, std::to_string(file_rows) + "x" + std::to_string(file_cols) +
+                           " matrix, expected " + std::to_string(rows) + "x" +
+                           (*cols >= 0 ? std::to_string(*cols) : std::string("N")));
+  }
+  *cols = file_cols;
+  return Doubles(matrix, field + ".data", static_cast<std::size_t>(rows * file_cols));
+}
+
 }  // namespace pointguard::calibration

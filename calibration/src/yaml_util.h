@@ -38,6 +38,10 @@ class YamlFile {
   // A sequence of exactly `count` finite numbers.
   std::vector<double> Doubles(const YAML::Node& node, const std::string& field,
                               std::size_t count) const;
+  // A {rows, cols, data} map (EuRoC T_BS, ROS camera_info matrices) of exactly rows x cols
+  // finite numbers, row-major. cols < 0 accepts any column count and stores it there.
+  std::vector<double> Matrix(const YAML::Node& node, const std::string& field, int rows,
+                             int* cols) const;
 
  private:
   double ToDouble(const YAML::Node& value, const std::string& field) const;
