@@ -15,6 +15,7 @@ StatePublisher::StatePublisher(const Participant& participant, StatePublisherCon
       joint_state_queue_(config.queue_capacity),
       collision_queue_(config.queue_capacity),
       targets_queue_(config.queue_capacity),
+      poll_period_ns_(config.poll_period_ns),
       thread_([this] { Run(); }) {}
 
 StatePublisher::~StatePublisher() {
@@ -34,7 +35,7 @@ bool StatePublisher::PushJointState(const JointStateSample& sample) noexcept {
     return false;
   }
   pushed_.fetch_add(1, std::memory_order_relaxed);
-  Wake();
+  if (poll_period_ns_ <= 0) Wake();
   return true;
 }
 
@@ -44,7 +45,7 @@ bool StatePublisher::PushCollisionStatus(const CollisionStatusSample& sample) no
     return false;
   }
   pushed_.fetch_add(1, std::memory_order_relaxed);
-  Wake();
+  if (poll_period_ns_ <= 0) Wake();
   return true;
 }
 
@@ -54,7 +55,7 @@ bool StatePublisher::PushTargets(const TargetsSample& sample) noexcept {
     return false;
   }
   pushed_.fetch_add(1, std::memory_order_relaxed);
-  Wake();
+  if (poll_period_ns_ <= 0) Wake();
   return true;
 }
 
@@ -96,7 +97,11 @@ void StatePublisher::Run() {
     const bool stopping = stop_.load(std::memory_order_acquire);
     drained_.fetch_add(Drain(), std::memory_order_release);
     if (stopping) return;
-    wake_.wait(seen, std::memory_order_acquire);  // returns at once if a push came meanwhile
+    if (poll_period_ns_ > 0) {
+      std::this_thread::sleep_for(std::chrono::nanoseconds(poll_period_ns_));
+    } else {
+      wake_.wait(seen, std::memory_order_acquire);  // returns at once if a push came meanwhile
+    }
   }
 }
 

@@ -4,7 +4,9 @@
 // The control thread (and the perception thread, for targets) copies each sample into a
 // lock-free SPSC queue, sized at construction: a push allocates nothing, never blocks and,
 // when the queue is full, drops the sample and counts it. The publisher's own thread
-// wakes on a push, drains the queues and writes to DDS:
+// drains the queues and writes to DDS, either polling (the default: a push is then a few
+// memory operations, no system call) or woken by every push (a futex wake in the pushing
+// thread, for the lowest latency):
 //
 //   PushJointState       -> rt/joint_states          (every control tick, 200 Hz)
 //   PushCollisionStatus  -> rt/pointguard/collision  (every control tick)
@@ -27,6 +29,8 @@ struct StatePublisherConfig {
   std::vector<std::string> joint_names;    // the model's joints, in q order
   std::vector<std::string> segment_names;  // what CollisionPairSample indexes
   std::size_t queue_capacity = 64;         // samples per stream: 320 ms of control ticks
+  // [ns] between the publisher thread's polls; 0 wakes it on every push instead.
+  std::int64_t poll_period_ns = 1'000'000;
 };
 
 struct StatePublisherStats {
@@ -75,8 +79,9 @@ class StatePublisher {
   SpscQueue<JointStateSample> joint_state_queue_;
   SpscQueue<CollisionStatusSample> collision_queue_;
   SpscQueue<TargetsSample> targets_queue_;
+  const std::int64_t poll_period_ns_;
 
-  std::atomic<std::uint32_t> wake_{0};  // bumped on every push; the thread waits on it
+  std::atomic<std::uint32_t> wake_{0};  // bumped to wake the thread when it does not poll
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> pushed_{0};
   std::atomic<std::uint64_t> drained_{0};
