@@ -30,7 +30,8 @@ struct Capsule {
 // - distance > 0: separated; p_A, p_B are the closest points and nhat_BA points from B to A.
 // - distance < 0: overlapping by -distance; nhat_BA is still the direction in which moving A
 //   increases the distance (it points from B's core to A's core), and p_A, p_B are the
-//   deepest points of each shape along it, so p_A lies inside B and p_B inside A.
+//   surface points of each shape deepest along it (p_A = c_A - r_A nhat_BA and
+//   p_B = c_B + r_B nhat_BA for the closest core points c_A, c_B).
 // When the closest points are not unique (parallel overlapping axes) the witnesses are the
 // midpoint of the set of closest points, which keeps them symmetric.
 // Symmetry: Distance(B, A) gives the same distance, the witness points swapped and the normal

@@ -1,0 +1,202 @@
+// The collision world: segment distance is the minimum over primitives, the report holds the
+// closest pair and exactly the pairs below the threshold, and segments can be added, moved,
+// re-attached and switched off.
+#include "pointguard/control/collision_world.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "humanoid_fixture.h"
+
+namespace pointguard::control {
+namespace {
+
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+using testing::Humanoid;
+using testing::RandomConfiguration;
+
+struct Posed {
+  explicit Posed(const RobotModel& model) : ws(model), world(model) {}
+  void Pose(const RobotModel& model, const VectorXd& q) {
+    ForwardKinematics(model, q, ws);
+    world.UpdatePoses(ws);
+  }
+  KinematicsWorkspace ws;
+  CollisionWorld world;
+};
+
+TEST(CollisionWorld, RestConfigurationIsInTheGreenZone) {
+  const RobotModel& model = Humanoid();
+  Posed posed(model);
+  posed.Pose(model, model.rest_configuration());
+  for (const SegmentPair& pair : posed.world.pairs()) {
+    EXPECT_GT(posed.world.Distance(pair.a, pair.b).distance, model.parameters().d_a)
+        << posed.world.segment_name(pair.a) << " - " << posed.world.segment_name(pair.b)
+        << " must start outside the yellow zone";
+  }
+}
+
+TEST(CollisionWorld, SegmentDistanceIsTheMinimumOverPrimitives) {
+  const RobotModel& model = Humanoid();
+  Posed posed(model);
+  std::mt19937_64 rng(5);
+  const int chest = model.SegmentIndex("chest");
+  const int body = model.SegmentIndex("body");
+  const int forearm = model.SegmentIndex("r_forearm");
+  for (int trial = 0; trial < 500; ++trial) {
+    posed.Pose(model, RandomConfiguration(model, rng));
+    for (const int other : {chest, body}) {
+      const SegmentDistance d = posed.world.Distance(forearm, other);
+      double expected = std::numeric_limits<double>::infinity();
+      for (const Primitive& a : posed.world.WorldPrimitives(forearm)) {
+        for (const Primitive& b : posed.world.WorldPrimitives(other)) {
+          expected = std::min(expected, PrimitiveDistance(a, b).distance);
+        }
+      }
+      ASSERT_EQ(d.distance, expected);
+      ASSERT_LT((d.p_WA - d.p_WB - d.distance * d.nhat_BA_W).norm(), 1e-12) << "invariant of SegmentDistance";
+      ASSERT_EQ(d.link_a, model.segments()[static_cast<size_t>(forearm)].link);
+      ASSERT_EQ(d.link_b, model.segments()[static_cast<size_t>(other)].link);
+    }
+  }
+}
+
+TEST(CollisionWorld, ReportHoldsTheClosestPairAndEveryPairBelowTheThreshold) {
+  const RobotModel& model = Humanoid();
+  Posed posed(model);
+  CollisionReport report(64);
+  std::mt19937_64 rng(9);
+  const double threshold = 0.1;
+  int reports_with_near_pairs = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    posed.Pose(model, RandomConfiguration(model, rng));
+    posed.world.Evaluate(threshold, report);
+    ASSERT_EQ(report.num_evaluated, 28);
+    double best = std::numeric_limits<double>::infinity();
+    std::vector<SegmentPair> expected_near;
+    for (const SegmentPair& pair : posed.world.pairs()) {
+      const double d = posed.world.Distance(pair.a, pair.b).distance;
+      best = std::min(best, d);
+      if (d < threshold) expected_near.push_back(pair);
+    }
+    ASSERT_EQ(report.closest.distance, best);
+    ASSERT_EQ(report.near().size(), expected_near.size());
+    for (size_t k = 0; k < expected_near.size(); ++k) {
+      ASSERT_EQ(report.near()[k].segment_a, expected_near[k].a) << "near pairs keep the pair-list order";
+      ASSERT_EQ(report.near()[k].segment_b, expected_near[k].b);
+    }
+    EXPECT_FALSE(report.truncated);
+    reports_with_near_pairs += expected_near.empty() ? 0 : 1;
+  }
+  EXPECT_GT(reports_with_near_pairs, 100) << "random postures must exercise the yellow-zone list";
+}
+
+TEST(CollisionWorld, FullReportIsTruncatedNotOverrun) {
+  const RobotModel& model = Humanoid();
+  Posed posed(model);
+  posed.Pose(model, model.rest_configuration());
+  CollisionReport report(3);
+  posed.world.Evaluate(10.0, report);  // every pair is "near"
+  EXPECT_EQ(report.near().size(), 3u);
+  EXPECT_TRUE(report.truncated);
+  EXPECT_EQ(report.num_evaluated, 28);
+}
+
+TEST(CollisionWorld, DisabledSegmentsAreSkipped) {
+  const RobotModel& model = Humanoid();
+  Posed posed(model);
+  posed.Pose(model, model.rest_configuration());
+  CollisionReport report;
+  posed.world.SetEnabled(model.SegmentIndex("body"), false);
+  posed.world.Evaluate(1.0, report);
+  EXPECT_EQ(report.num_evaluated, 24) << "the four pairs with Body must be skipped";
+  for (const SegmentDistance& d : report.near()) EXPECT_NE(d.segment_b, model.SegmentIndex("body"));
+  posed.world.SetEnabled(model.SegmentIndex("body"), true);
+  posed.world.UpdatePoses(posed.ws);
+  posed.world.Evaluate(1.0, report);
+  EXPECT_EQ(report.num_evaluated, 28);
+}
+
+// The body schema of the paper (exp. 7): a grasped object becomes a segment of the hand.
+TEST(CollisionWorld, AttachedObjectMovesWithItsLinkAndCanBeReattached) {
+  const RobotModel& model = Humanoid();
+  Posed posed(model);
+  const Primitive object = Primitive::MakeCapsule({{0, 0, -0.12}, {0.2, 0, -0.12}, 0.03});
+  const int hand_link = model.JointIndex("r_wrist_yaw");
+  const int s = posed.world.AddSegment("grasped_object", hand_link, std::span(&object, 1));
+  posed.world.AddPair(s, model.SegmentIndex("l_forearm"));
+  EXPECT_EQ(posed.world.pairs().size(), 29u);
+  std::mt19937_64 rng(21);
+  const VectorXd q = RandomConfiguration(model, rng);
+  posed.Pose(model, q);
+  const Vector3d expected_a = posed.ws.X_WL(hand_link) * object.a;
+  EXPECT_TRUE(posed.world.WorldPrimitives(s)[0].a.isApprox(expected_a, 1e-12));
+  // Put it down: it stays where it was in W while the hand moves on.
+  posed.world.SetLink(s, kWorld);
+  posed.world.SetSegmentPose(s, posed.ws.X_WL(hand_link));
+  posed.Pose(model, model.rest_configuration());
+  EXPECT_TRUE(posed.world.WorldPrimitives(s)[0].a.isApprox(expected_a, 1e-12));
+  EXPECT_EQ(posed.world.segment_link(s), kWorld);
+}
+
+// Occlusion avoidance (exp. 8): a gaze-line capsule from the camera to the target, moved every
+// tick, checked against the arms through its own pair list.
+TEST(CollisionWorld, GazeLineFollowsTheTargetThroughItsOwnPairList) {
+  const RobotModel& model = Humanoid();
+  Posed posed(model);
+  posed.Pose(model, model.rest_configuration());
+  const Vector3d camera = posed.ws.PointInWorld(model.points()[static_cast<size_t>(model.PointIndex("camera"))]);
+  const Primitive initial = Primitive::MakeCapsule({camera, camera + Vector3d(1, 0, 0), 0.05});
+  const int gaze = posed.world.AddSegment("gaze_right", kWorld, std::span(&initial, 1));
+  const std::vector<SegmentPair> gaze_pairs = {{model.SegmentIndex("r_hand"), gaze},
+                                               {model.SegmentIndex("r_forearm"), gaze}};
+  CollisionReport report(4);
+  posed.world.UpdatePoses(posed.ws);
+  posed.world.Evaluate(gaze_pairs, 0.04, report);
+  EXPECT_EQ(report.num_evaluated, 2);
+  EXPECT_TRUE(report.near().empty()) << "looking straight ahead, the hanging arm is out of sight";
+  // Look at a target just beside the right hand tip: the hand is now in the line of sight.
+  const Vector3d hand_tip = posed.ws.PointInWorld(model.points()[static_cast<size_t>(model.PointIndex("r_hand_tip"))]);
+  posed.world.SetPrimitive(gaze, 0, Primitive::MakeCapsule({camera, hand_tip + Vector3d(0.05, 0, 0), 0.05}));
+  posed.world.UpdatePoses(posed.ws);
+  posed.world.Evaluate(gaze_pairs, 0.04, report);
+  EXPECT_LT(report.closest.distance, 0.0);
+  EXPECT_EQ(report.closest.segment_b, gaze);
+  EXPECT_EQ(report.closest.link_b, kWorld);
+  posed.world.SetEnabled(gaze, false);  // switched off just before grasping
+  posed.world.Evaluate(gaze_pairs, 0.04, report);
+  EXPECT_EQ(report.num_evaluated, 0);
+}
+
+// The walking pattern moves leg segments, which are fixed to B, within B.
+TEST(CollisionWorld, SegmentPoseMovesALegWithinB) {
+  const RobotModel& model = Humanoid();
+  Posed posed(model);
+  posed.Pose(model, model.rest_configuration());
+  const int thigh = model.SegmentIndex("r_thigh");
+  const Vector3d before = posed.world.WorldPrimitives(thigh)[0].a;
+  Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();
+  X_BS.translation() = Vector3d(0.1, 0, 0);
+  posed.world.SetSegmentPose(thigh, X_BS);
+  posed.world.UpdatePoses(posed.ws);
+  EXPECT_TRUE(posed.world.WorldPrimitives(thigh)[0].a.isApprox(before + Vector3d(0.1, 0, 0), 1e-12));
+}
+
+TEST(CollisionWorld, SetUpErrorsAreReported) {
+  const RobotModel& model = Humanoid();
+  CollisionWorld world(model, /*extra_segments=*/1, /*extra_primitives=*/1, /*extra_pairs=*/0);
+  const Primitive p = Primitive::MakeSphere({{0, 0, 0}, 0.1});
+  EXPECT_THROW(world.AddSegment("head", kWorld, std::span(&p, 1)), std::runtime_error) << "duplicate name";
+  EXPECT_THROW(world.AddSegment("x", 99, std::span(&p, 1)), std::runtime_error) << "unknown link";
+  const Primitive bad = Primitive::MakeSphere({{0, 0, 0}, 0.0});
+  EXPECT_THROW(world.AddSegment("x", kWorld, std::span(&bad, 1)), std::runtime_error) << "zero radius";
+  const int s = world.AddSegment("ball", kWorld, std::span(&p, 1));
+  EXPECT_THROW(world.AddSegment("ball2", kWorld, std::span(&p, 1)), std::runtime_error) << "capacity";
+  EXPECT_THROW(world.AddPair(s, 0), std::runtime_error) << "no room for pairs";
+  EXPECT_THROW(world.AddPair(s, s), std::runtime_error) << "a segment with itself";
+}
+
+}  // namespace
+}  // namespace pointguard::control
