@@ -2,13 +2,19 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <cmath>
 #include <new>
+#include <random>
+#include <string>
 #include <thread>
 #include <vector>
 
+#include "pointguard/app/record/log_row.h"
 #include "pointguard/app/runtime/clock.h"
+#include "pointguard/app/runtime/lockstep_scheduler.h"
 #include "pointguard/app/runtime/realtime.h"
 #include "runtime_alloc_counter.h"
 
@@ -167,6 +173,116 @@ TEST(Realtime, AnOutOfRangePriorityIsRefusedWithTheRange) {
   std::thread([&] { report = ApplyRealtime({.fifo = true, .fifo_priority = 500, .lock_memory = false}); }).join();
   EXPECT_FALSE(report.fifo_granted);
   EXPECT_NE(report.fifo_detail.find("outside [1, 99]"), std::string::npos) << report.fifo_detail;
+}
+
+TEST(LockstepScheduler, InterleavesCapturesResultsAndTicksInTimeOrder) {
+  SimulatedClock clock;
+  LockstepScheduler schedule(clock, {.perception_latency_ns = 30 * kNsPerMillisecond,
+                                     .duration_ns = kNsPerSecond});
+  int ticks = 0, captures = 0, results = 0;
+  LockstepEvent previous{};
+  bool first = true;
+  for (LockstepEvent e; schedule.Next(&e);) {
+    EXPECT_EQ(clock.NowNs(), e.t_ns) << "the clock reads the event's time";
+    if (!first) {
+      EXPECT_TRUE(e.t_ns > previous.t_ns ||
+                  (e.t_ns == previous.t_ns && e.kind > previous.kind))
+          << "events must be in (time, kind) order";
+    }
+    switch (e.kind) {
+      case LockstepEvent::Kind::kCapture:
+        EXPECT_EQ(e.t_ns, e.index * 100 * kNsPerMillisecond);
+        ++captures;
+        break;
+      case LockstepEvent::Kind::kPerceptionResult:
+        EXPECT_EQ(e.t_ns, e.capture_ns + 30 * kNsPerMillisecond) << "result after the latency";
+        ++results;
+        break;
+      case LockstepEvent::Kind::kControlTick:
+        EXPECT_EQ(e.t_ns, e.index * 5 * kNsPerMillisecond);
+        ++ticks;
+        break;
+    }
+    previous = e;
+    first = false;
+  }
+  EXPECT_EQ(ticks, 200) << "1 s at 200 Hz";
+  EXPECT_EQ(captures, 10) << "1 s at 10 Hz";
+  EXPECT_EQ(results, 10) << "the last result, at 930 ms, is inside the run";
+}
+
+TEST(LockstepScheduler, ResultDueAtATickIsSeenByThatTick) {
+  SimulatedClock clock;
+  LockstepScheduler schedule(clock, {.perception_latency_ns = 10 * kNsPerMillisecond,
+                                     .duration_ns = 20 * kNsPerMillisecond});
+  std::string order;
+  for (LockstepEvent e; schedule.Next(&e);) {
+    order += e.kind == LockstepEvent::Kind::kCapture            ? 'C'
+             : e.kind == LockstepEvent::Kind::kPerceptionResult ? 'R'
+                                                                : 'T';
+  }
+  EXPECT_EQ(order, "CTTRTT") << "capture and tick at 0, tick at 5 ms, result before the 10 ms tick";
+}
+
+TEST(LockstepScheduler, UsesDatasetTimestampsFromTheStart) {
+  SimulatedClock clock;
+  LockstepScheduler schedule(
+      clock, {.start_ns = 100, .duration_ns = 1'000, .capture_times_ns = {50, 100, 420, 990, 1'200}});
+  std::vector<std::int64_t> frames;
+  for (LockstepEvent e; schedule.Next(&e);) {
+    if (e.kind == LockstepEvent::Kind::kPerceptionResult) frames.push_back(e.index);
+  }
+  EXPECT_EQ(frames, (std::vector<std::int64_t>{1, 2, 3}))
+      << "frames before start and after the end are not delivered; indices are the dataset's";
+  EXPECT_THROW(LockstepScheduler(clock, {.duration_ns = 1, .capture_times_ns = {5, 3}}),
+               std::invalid_argument);
+  EXPECT_THROW(LockstepScheduler(clock, {.control_period_ns = 0}), std::invalid_argument);
+  EXPECT_THROW(LockstepScheduler(clock, {.perception_latency_ns = -1}), std::invalid_argument);
+}
+
+// A miniature closed loop: noisy 10 Hz measurements of a moving point, delivered after a
+// latency, tracked by a 200 Hz first-order controller. Returns its log as CSV text.
+std::string RunMiniatureLoop(std::int64_t latency_ns) {
+  SimulatedClock clock;
+  LockstepScheduler schedule(clock, {.perception_latency_ns = latency_ns,
+                                     .duration_ns = 3 * kNsPerSecond});
+  std::mt19937_64 noise_source(7);
+  std::normal_distribution<double> noise(0.0, 0.002);  // [m]
+  std::vector<double> measured;                        // by frame index
+  double target = 0.0, x = 0.0;                        // [m]
+  LogRow row(4);
+  std::string log;
+  std::vector<char> line(row.MaxLineChars());
+  for (LockstepEvent e; schedule.Next(&e);) {
+    const double t = static_cast<double>(e.t_ns) * 1e-9;
+    switch (e.kind) {
+      case LockstepEvent::Kind::kCapture:
+        measured.push_back(0.3 * std::sin(2.0 * t) + noise(noise_source));
+        break;
+      case LockstepEvent::Kind::kPerceptionResult:
+        target = measured[static_cast<std::size_t>(e.index)];
+        break;
+      case LockstepEvent::Kind::kControlTick:
+        x += 8.0 * (target - x) * 0.005;
+        row.Clear();
+        row.Set(0, e.t_ns);
+        row.Set(1, e.index);
+        row.Set(2, x);
+        row.Set(3, target);
+        log.append(line.data(), row.FormatCsv(line.data()));
+        break;
+    }
+  }
+  return log;
+}
+
+TEST(LockstepScheduler, IdenticalInputsGiveBitIdenticalLogs) {
+  const std::string first = RunMiniatureLoop(30 * kNsPerMillisecond);
+  const std::string second = RunMiniatureLoop(30 * kNsPerMillisecond);
+  EXPECT_EQ(std::count(first.begin(), first.end(), '\n'), 600);
+  EXPECT_EQ(first, second) << "lockstep runs must repeat bit for bit";
+  EXPECT_NE(first, RunMiniatureLoop(60 * kNsPerMillisecond))
+      << "the modelled latency must change the run";
 }
 
 }  // namespace

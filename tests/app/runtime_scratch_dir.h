@@ -1,8 +1,9 @@
 #pragma once
 // A fresh directory per test under the build tree, removed when the test passes (kept for
-// inspection when it fails).
+// inspection when it fails, or always with POINTGUARD_KEEP_SCRATCH set).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -18,7 +19,9 @@ class ScratchDir {
     std::filesystem::create_directories(path_);
   }
   ~ScratchDir() {
-    if (!::testing::Test::HasFailure()) std::filesystem::remove_all(path_);
+    if (!::testing::Test::HasFailure() && std::getenv("POINTGUARD_KEEP_SCRATCH") == nullptr) {
+      std::filesystem::remove_all(path_);
+    }
   }
   ScratchDir(const ScratchDir&) = delete;
   ScratchDir& operator=(const ScratchDir&) = delete;

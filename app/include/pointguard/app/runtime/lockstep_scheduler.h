@@ -32,7 +32,7 @@ struct LockstepOptions {
   std::int64_t duration_ns = 0;            // [ns] events at t < start + duration happen
   // Capture times [ns], increasing; when given they replace perception_period_ns (a
   // dataset's timestamps). Captures before start_ns are not delivered.
-  std::vector<std::int64_t> capture_times_ns;
+  std::vector<std::int64_t> capture_times_ns{};
 };
 
 // Invariant: events come in non-decreasing t_ns; for equal t_ns in the order of Kind.
