@@ -69,7 +69,9 @@ Visibility ParseVisibility(std::string_view name, std::string_view context);
 // Invariant: corners_px are the projections of the black border's corners in libapriltag's
 // order (tag frame (-1,+1), (+1,+1), (+1,-1), (-1,-1) with x along bitmap columns and y
 // along bitmap rows: counter-clockwise in the image), whatever the visibility; pixel centres
-// are at integer coordinates (OpenCV's convention). visible_fraction in [0, 1] is the share of
+// are at integer coordinates (OpenCV's and CameraModel's convention; libapriltag's
+// apriltag_detection_t::p puts them at +0.5, so its corners are these plus (0.5, 0.5)).
+// visible_fraction in [0, 1] is the share of
 // the black square's pixels where the tag is the nearest surface.
 struct CornerTruth {
   std::int64_t t_ns = 0;

@@ -1,0 +1,154 @@
+#include "pointguard/app/generate/dataset_generator.h"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include "pointguard/control/kinematics.h"
+#include "pointguard/datasets/euroc_dataset.h"
+#include "pointguard/robot_sim/head_rig.h"
+#include "pointguard/robot_sim/robot_model_file.h"
+#include "pointguard/robot_sim/stereo_renderer.h"
+#include "pointguard/robot_sim/target_motion.h"
+
+namespace pointguard::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// 2020-09-13T12:26:40Z: EuRoC-like absolute nanosecond stamps, the same on every run.
+constexpr std::int64_t kStartNs = 1'600'000'000'000'000'000;
+constexpr std::array<int, 2> kTagIds = {0, 1};  // right hand's, left hand's
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+datasets::Visibility ToVisibility(robot_sim::TargetVisibility visibility) {
+  switch (visibility) {
+    case robot_sim::TargetVisibility::kVisible: return datasets::Visibility::kVisible;
+    case robot_sim::TargetVisibility::kOccluded: return datasets::Visibility::kOccluded;
+    case robot_sim::TargetVisibility::kOutOfView: return datasets::Visibility::kOutOfView;
+  }
+  return datasets::Visibility::kOutOfView;
+}
+
+void Validate(const GenerateOptions& o) {
+  const auto fail = [](const std::string& option, const std::string& value, const std::string& what) {
+    throw std::invalid_argument(option + ": " + value + " " + what);
+  };
+  if (o.out.empty()) fail("--out", "''", "is required");
+  if (!(o.rate_hz > 0) || o.rate_hz > 1000) fail("--rate", std::to_string(o.rate_hz), "Hz is not in (0, 1000]");
+  if (!(o.duration_s > 0) || o.duration_s > 3600) fail("--duration", std::to_string(o.duration_s), "s is not in (0, 3600]");
+  if (!(o.tag_size_m > 0) || o.tag_size_m > 1) fail("--tag-size", std::to_string(o.tag_size_m), "m is not in (0, 1]");
+}
+
+}  // namespace
+
+struct SyntheticSequence::Impl {
+  GenerateOptions options;
+  control::RobotModel model;
+  calibration::StereoRig rig;
+  datasets::TargetsDescription targets;
+  std::unique_ptr<robot_sim::TargetMotion> motion;
+  std::unique_ptr<robot_sim::StereoRenderer> renderer;
+  robot_sim::Scene scene;
+  std::size_t frames = 0;
+
+  explicit Impl(const GenerateOptions& o)
+      : options(o),
+        model(robot_sim::LoadRobotModel(o.robot_model.empty() ? robot_sim::DefaultRobotModelPath()
+                                                              : o.robot_model)) {
+    Validate(o);
+    // The robot at its generation posture: cameras on its head, its body as occluders.
+    control::KinematicsWorkspace ws(model);
+    Eigen::VectorXd q = model.rest_configuration();
+    const bool occluded = o.scenario == "occluded";
+    if (occluded) {
+      for (const auto& [joint, value] : robot_sim::kOccludedPosture) q[model.JointIndex(joint)] = value;
+    } else {
+      for (const auto& [joint, value] : robot_sim::kGeneratePosture) q[model.JointIndex(joint)] = value;
+    }
+    control::ForwardKinematics(model, q, ws);
+    rig = robot_sim::HumanoidHeadRig(o.width_px, o.height_px, o.rate_hz, model, ws);
+    const Eigen::Vector3d p_BC = 0.5 * (rig.X_BC0.translation() + rig.X_BC1.translation());
+    Eigen::Vector3d p_B_hand = Eigen::Vector3d::Zero();
+    if (occluded) {
+      const control::Segment& hand =
+          model.segments()[static_cast<std::size_t>(model.SegmentIndex("r_hand"))];
+      const control::Primitive& primitive = hand.primitives.front();
+      p_B_hand = ws.X_BL(hand.link) * (0.5 * (primitive.a + primitive.b));
+    }
+    motion = std::make_unique<robot_sim::TargetMotion>(o.scenario, o.seed, o.duration_s, p_BC, p_B_hand);
+
+    robot_sim::RenderSettings settings;
+    settings.tag_size_m = o.tag_size_m;
+    settings.noise_sigma = o.noise_sigma;
+    settings.blur_sigma_px = o.blur_sigma_px;
+    settings.gain = o.gain;
+    renderer = std::make_unique<robot_sim::StereoRenderer>(
+        rig, settings,
+        robot_sim::MakeBackground(
+            o.background_photo.empty() ? robot_sim::DefaultBackgroundPhoto() : o.background_photo, o.seed));
+    scene.occluders = robot_sim::RobotOccluders(model, ws);
+    scene.targets.resize(2);
+    targets = {settings.tag_family, settings.tag_size_m,
+               {{kTagIds[0], datasets::Hand::kRight}, {kTagIds[1], datasets::Hand::kLeft}}};
+    frames = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(o.duration_s * o.rate_hz)));
+  }
+};
+
+SyntheticSequence::SyntheticSequence(const GenerateOptions& options)
+    : impl_(std::make_unique<Impl>(options)) {}
+SyntheticSequence::~SyntheticSequence() = default;
+
+std::size_t SyntheticSequence::size() const { return impl_->frames; }
+const calibration::StereoRig& SyntheticSequence::rig() const { return impl_->rig; }
+const datasets::TargetsDescription& SyntheticSequence::targets() const { return impl_->targets; }
+
+std::int64_t SyntheticSequence::TimestampNs(std::size_t k) const {
+  return kStartNs + std::llround(static_cast<double>(k) * 1e9 / impl_->options.rate_hz);
+}
+
+SyntheticSequence::Frame SyntheticSequence::Render(std::size_t k) {
+  Frame frame;
+  frame.t_ns = TimestampNs(k);
+  frame.X_BT = impl_->motion->Poses(static_cast<double>(k) / impl_->options.rate_hz);
+  for (std::size_t i = 0; i < 2; ++i) impl_->scene.targets[i] = {kTagIds[i], frame.X_BT[i]};
+  frame.view = impl_->renderer->Render(impl_->scene, (impl_->options.seed << 32) + k);
+  return frame;
+}
+
+GenerateReport GenerateDataset(const GenerateOptions& options,
+                               const std::function<void(std::size_t, std::size_t)>& progress) {
+  const Clock::time_point start = Clock::now();
+  SyntheticSequence sequence(options);
+  datasets::EurocWriter writer(options.out, sequence.rig(), sequence.targets());
+  GenerateReport report;
+  for (std::size_t k = 0; k < sequence.size(); ++k) {
+    const Clock::time_point render_start = Clock::now();
+    const SyntheticSequence::Frame frame = sequence.Render(k);
+    const Clock::time_point write_start = Clock::now();
+    writer.Write(frame.t_ns, frame.view.left.image, frame.view.right.image);
+    for (std::size_t i = 0; i < 2; ++i) {
+      writer.WriteTruth({frame.t_ns, kTagIds[i], frame.X_BT[i].translation()});
+    }
+    for (std::size_t i = 0; i < 2; ++i) {
+      for (int camera = 0; camera < 2; ++camera) {
+        const robot_sim::TargetView& seen = (camera == 0 ? frame.view.left : frame.view.right).targets[i];
+        writer.WriteCorners({frame.t_ns, seen.id, camera, ToVisibility(seen.visibility),
+                             seen.visible_fraction, seen.corners_px});
+      }
+    }
+    const Clock::time_point write_end = Clock::now();
+    report.render_seconds += Seconds(write_start - render_start);
+    report.write_seconds += Seconds(write_end - write_start);
+    report.frames = k + 1;
+    if (progress) progress(k + 1, sequence.size());
+  }
+  writer.Close();
+  report.seconds = Seconds(Clock::now() - start);
+  return report;
+}
+
+}  // namespace pointguard::app
