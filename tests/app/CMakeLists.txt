@@ -7,3 +7,15 @@ endif()
 # DDS: the monitor subscribes on loopback for a bounded time and prints its final report.
 pointguard_add_cli_test(dds_monitor_bounded COMMAND monitor --duration 0.5 --interval 0.25 --domain 231
   PASS_REGEX "total rt/joint_states +samples=0")
+
+# Runtime: replay comparison and plots from the command line, on tests/app/data/runtime_replay.
+set(POINTGUARD_REPLAY_DATA ${PROJECT_SOURCE_DIR}/tests/app/data/runtime_replay)
+pointguard_add_cli_test(replay_against_equal COMMAND replay ${POINTGUARD_REPLAY_DATA}/run --check
+  --against ${POINTGUARD_REPLAY_DATA}/run/log.csv PASS_REGEX "replay check passed: .*equal: 40 rows bit for bit")
+pointguard_add_cli_test(replay_against_one_ulp_differs COMMAND replay ${POINTGUARD_REPLAY_DATA}/run
+  --check --against ${POINTGUARD_REPLAY_DATA}/changed_log.csv WILL_FAIL)
+pointguard_add_cli_test(replay_unknown_kind_fails COMMAND replay ${POINTGUARD_REPLAY_DATA}/run --check
+  --out ${PROJECT_BINARY_DIR}/cli-replay WILL_FAIL)
+pointguard_add_cli_test(plot_fig7 COMMAND plot ${POINTGUARD_REPLAY_DATA}/run
+  --out ${PROJECT_BINARY_DIR}/cli-plot/fig7.png PASS_REGEX "cli-plot/fig7.png")
+pointguard_add_cli_test(plot_missing_run_fails COMMAND plot ${PROJECT_BINARY_DIR}/no-such-run WILL_FAIL)

@@ -155,6 +155,7 @@ std::vector<std::string> PlotRun(const std::string& run_dir, const std::string& 
   const std::string run_name = normal.filename().string();
   const std::filesystem::path fig7 = fig7_png.empty() ? dir / "fig7.png" : std::filesystem::path(fig7_png);
   const std::filesystem::path out_dir = fig7.parent_path();
+  if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
 
   std::vector<std::string> written;
   WritePng(fig7.string(),

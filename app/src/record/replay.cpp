@@ -81,7 +81,8 @@ int RunReplay(const ReplayOptions& options, std::ostream& out) {
     return 0;
   }
   const LogComparison comparison = CompareLogs(recorded, ReadCsvLog(replayed_path));
-  out << recorded_path << " vs " << replayed_path << ": " << comparison.Describe() << "\n";
+  out << (comparison.equal ? "replay check passed: " : "replay check FAILED: ") << recorded_path
+      << " vs " << replayed_path << ": " << comparison.Describe() << "\n";
   return comparison.equal ? 0 : 1;
 }
 

@@ -36,8 +36,8 @@ RunPlotParams ReadRunPlotParams(const std::string& run_dir);
 struct PairSwitch {
   std::size_t row = 0;  // first row with the new pair
   double t_s = 0.0;     // [s] from the first row
-  std::string from;     // "a / b"
-  std::string to;
+  std::string from{};     // "a / b"
+  std::string to{};
 };
 std::vector<PairSwitch> FindPairSwitches(const LogTable& log);
 

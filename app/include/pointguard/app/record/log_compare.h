@@ -19,10 +19,10 @@ struct LogComparison {
   bool equal = true;
   std::size_t rows_compared = 0;  // rows that were equal before the first difference
   std::size_t row = 0;
-  std::string tick;               // the "tick" cell of that row in the recorded log
-  std::string column;
-  std::string recorded;           // the recorded cell (kValue), or a description
-  std::string replayed;
+  std::string tick{};               // the "tick" cell of that row in the recorded log
+  std::string column{};
+  std::string recorded{};           // the recorded cell (kValue), or a description
+  std::string replayed{};
 
   // "equal: 1200 rows bit for bit" or, e.g., "tick 417 (row 417), column 'd_m': recorded
   // 0.031250000000000007, replayed 0.03125".

@@ -16,9 +16,9 @@
 namespace pointguard::app {
 
 struct ReplayRequest {
-  std::string recorded_dir;  // the run being replayed
-  nlohmann::json summary;    // its summary.json
-  std::string out_dir;       // where the re-run writes its log.csv (exists, empty)
+  std::string recorded_dir{};  // the run being replayed
+  nlohmann::json summary{};    // its summary.json
+  std::string out_dir{};       // where the re-run writes its log.csv (exists, empty)
 };
 // Re-runs the recorded run into request.out_dir; throws on bad input.
 using ReplayRunner = std::function<void(const ReplayRequest& request)>;
@@ -29,10 +29,10 @@ bool RegisterReplayKind(std::string kind, ReplayRunner runner);
 std::vector<std::string> ReplayKinds();  // sorted
 
 struct ReplayOptions {
-  std::string run_dir;   // recorded run: RUN_DIR/log.csv, RUN_DIR/summary.json
+  std::string run_dir{};   // recorded run: RUN_DIR/log.csv, RUN_DIR/summary.json
   bool check = false;    // compare the logs; a difference is exit code 1
-  std::string against;   // compare with this log instead of re-running
-  std::string out_dir;   // re-run output; default RUN_DIR/replay
+  std::string against{};   // compare with this log instead of re-running
+  std::string out_dir{};   // re-run output; default RUN_DIR/replay
 };
 
 // Returns the exit code: 0 replayed (and, with check, equal); 1 the logs differ. Reports

@@ -22,10 +22,10 @@ struct RealtimeReport {
   bool fifo_requested = false;
   bool fifo_granted = false;
   int fifo_priority = 0;
-  std::string fifo_detail;
+  std::string fifo_detail{};
   bool mlock_requested = false;
   bool mlock_granted = false;
-  std::string mlock_detail;
+  std::string mlock_detail{};
 
   // One line for the console, e.g. "SCHED_FIFO 80: granted; mlockall: refused (Operation
   // not permitted)".
