@@ -206,7 +206,8 @@ void DrawSeries(cv::Mat& canvas, const cv::Rect& rect, const Range& xr, const Ra
   flush();
 }
 
-void DrawLegend(cv::Mat& canvas, const cv::Rect& rect, const Panel& panel) {
+// The legend goes to the corner of the plot that hides the fewest data points and lines.
+void DrawLegend(cv::Mat& canvas, const cv::Rect& rect, const Range& xr, const Range& yr, const Panel& panel) {
   std::vector<const Series*> entries;
   for (const Series& s : panel.series) {
     if (!s.label.empty()) entries.push_back(&s);
@@ -215,8 +216,32 @@ void DrawLegend(cv::Mat& canvas, const cv::Rect& rect, const Panel& panel) {
   int text_width = 0;
   for (const Series* s : entries) text_width = std::max(text_width, TextSize(s->label, kTickScale).width);
   constexpr int kRow = 24, kSwatch = 34, kPad = 10;
-  const cv::Rect box(rect.x + rect.width - (text_width + kSwatch + 3 * kPad) - 8, rect.y + 8,
-                     text_width + kSwatch + 3 * kPad, static_cast<int>(entries.size()) * kRow + kPad);
+  const cv::Size size(text_width + kSwatch + 3 * kPad, static_cast<int>(entries.size()) * kRow + kPad);
+  const int left = rect.x + 8, right = rect.x + rect.width - size.width - 8;
+  const int top = rect.y + 8, bottom = rect.y + rect.height - size.height - 8;
+  cv::Rect box;
+  std::size_t fewest = std::numeric_limits<std::size_t>::max();
+  for (const cv::Point corner : {cv::Point(right, top), cv::Point(left, top), cv::Point(right, bottom),
+                                 cv::Point(left, bottom)}) {
+    const cv::Rect candidate(corner, size);
+    std::size_t hidden = 0;
+    for (const Series& s : panel.series) {
+      for (std::size_t i = 0; i < s.x.size(); ++i) {
+        const cv::Point2d p = ToPixel(rect, xr, yr, s.x[i], s.y[i]);
+        if (std::isfinite(s.y[i]) && candidate.contains(cv::Point(cvRound(p.x), cvRound(p.y)))) ++hidden;
+      }
+    }
+    for (const ReferenceLine& r : panel.references) {  // a line costs as much as a curve across the box
+      const double y = ToPixel(rect, xr, yr, xr.lo, r.y).y;
+      if (std::isfinite(r.y) && y >= candidate.y && y <= candidate.y + candidate.height) {
+        hidden += static_cast<std::size_t>(candidate.width);
+      }
+    }
+    if (hidden < fewest) {
+      fewest = hidden;
+      box = candidate;
+    }
+  }
   FillBlended(canvas, box, kWhite, 0.88);
   cv::rectangle(canvas, box, cv::Scalar(200, 200, 200), 1, cv::LINE_AA);
   for (std::size_t i = 0; i < entries.size(); ++i) {
@@ -374,7 +399,7 @@ cv::Mat RenderFigure(const Figure& figure) {
     }
     for (const Series& s : panel.series) DrawSeries(canvas, rect, xr, yr, s);
     cv::rectangle(canvas, rect, kAxisColor, 1);
-    DrawLegend(canvas, rect, panel);
+    DrawLegend(canvas, rect, xr, yr, panel);
     PutVerticalText(canvas, panel.y_label, cv::Point(26, rect.y + rect.height / 2), kLabelScale);
 
     const bool bottom = i == panels - 1;
