@@ -398,8 +398,10 @@ EurocWriter::EurocWriter(const fs::path& dir, const calibration::StereoRig& rig,
       size0_(rig.cam0.width_px, rig.cam0.height_px),
       size1_(rig.cam1.width_px, rig.cam1.height_px),
       has_targets_(targets.has_value()),
-      // Fastest zlib level: synthetic frames compress well anyway and writing stays cheap.
-      png_params_{cv::IMWRITE_PNG_COMPRESSION, 1} {
+      // zlib level 1 with Huffman coding only: the fastest setting that still compresses
+      // (camera images have little that LZ77 matches; measured smaller than the default).
+      png_params_{cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY,
+                  cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY} {
   for (const char* camera : {"cam0", "cam1"}) {
     std::error_code error;
     fs::create_directories(mav0_ / camera / "data", error);

@@ -25,6 +25,7 @@ constexpr int kBackFace = (1 << kCellBits) - 1;
 constexpr int kBackground = -1;
 constexpr double kCardBackGrey = 160;  // the unprinted back of a card [grey levels]
 constexpr int kMaxTargets = 64;        // visibility bookkeeping uses one bit per target
+constexpr std::size_t kNoiseBank = std::size_t{1} << 20;  // > pixels of a 1280 x 800 image
 
 // SplitMix64: decorrelates the per-image noise seeds derived from one frame seed.
 std::uint64_t Mix(std::uint64_t x) {
@@ -281,30 +282,37 @@ double SphereDepth(const Vector3d& r, double rr, const Vector3d& c, double radiu
   return t > 0 ? t : std::numeric_limits<double>::infinity();
 }
 
-// Depth at which the ray (x, y, 1) from the camera centre enters the capsule, or +inf. The
-// first surface point along the ray is the smallest valid candidate among the cylinder
-// band and the two end spheres (each is a subset of the capsule).
+// Depth at which the ray (x, y, 1) from the camera centre enters the capsule, or +inf.
+// The capsule lies inside the infinite cylinder about its axis, so where the ray enters that
+// cylinder between the ends it enters the capsule; entering beyond end A (or B) it can only
+// enter the capsule through that end's sphere.
 double CapsuleDepth(const Vector3d& r, const CapsuleInCamera& c) {
   const double rr = r.squaredNorm();
+  // Most rays in a capsule's screen bounds miss it: reject them on its bounding sphere.
+  const Vector3d m = c.a + 0.5 * c.length * c.u;
+  const double bound = 0.5 * c.length + c.radius;
+  if (m.cross(r).squaredNorm() > bound * bound * rr) return std::numeric_limits<double>::infinity();
   const double radius2 = c.radius * c.radius;
-  double best = SphereDepth(r, rr, c.a, radius2);
-  if (c.length == 0) return best;
-  best = std::min(best, SphereDepth(r, rr, c.a + c.length * c.u, radius2));
+  if (c.length == 0) return SphereDepth(r, rr, c.a, radius2);
   const Vector3d w = -c.a;
   const Vector3d r_perp = r - r.dot(c.u) * c.u;
   const Vector3d w_perp = w - w.dot(c.u) * c.u;
   const double A = r_perp.squaredNorm();
-  if (A > 1e-12) {
-    const double B = 2 * r_perp.dot(w_perp);
-    const double C = w_perp.squaredNorm() - radius2;
-    const double disc = B * B - 4 * A * C;
-    if (disc >= 0) {
-      const double t = (-B - std::sqrt(disc)) / (2 * A);
-      const double s = (t * r + w).dot(c.u);
-      if (t > 0 && s >= 0 && s <= c.length) best = std::min(best, t);
-    }
+  if (A < 1e-12) {  // looking along the axis: the nearer end sphere
+    return std::min(SphereDepth(r, rr, c.a, radius2), SphereDepth(r, rr, c.a + c.length * c.u, radius2));
   }
-  return best;
+  const double B = 2 * r_perp.dot(w_perp);
+  const double C = w_perp.squaredNorm() - radius2;
+  if (C <= 0) {  // the camera is inside the infinite cylinder, beyond an end
+    return std::min(SphereDepth(r, rr, c.a, radius2), SphereDepth(r, rr, c.a + c.length * c.u, radius2));
+  }
+  const double disc = B * B - 4 * A * C;
+  if (disc < 0) return std::numeric_limits<double>::infinity();
+  const double t = (-B - std::sqrt(disc)) / (2 * A);
+  const double s = (t * r + w).dot(c.u);
+  if (s < 0) return SphereDepth(r, rr, c.a, radius2);
+  if (s > c.length) return SphereDepth(r, rr, c.a + c.length * c.u, radius2);
+  return t > 0 ? t : std::numeric_limits<double>::infinity();
 }
 
 // Traces rays of one camera against the cards and capsules of one frame.
@@ -367,6 +375,14 @@ class FrameTracer {
       value = capsule.albedo * static_cast<float>(255.0 * (0.25 + 0.75 * lambert));
     }
     return {surface, value};
+  }
+
+  // Pixel (u, v) is inside some card's screen bounds.
+  bool NearCard(int u, int v) const {
+    for (const CardInCamera& card : cards_) {
+      if (card.drawable && Contains(card.rect, u, v)) return true;
+    }
+    return false;
   }
 
   // Capsules shade smoothly; a card cell or face is one flat colour.
@@ -445,7 +461,8 @@ struct StereoRenderer::Impl {
   std::array<std::unique_ptr<CameraRaster>, 2> rasters;
   std::vector<CardInCamera> cards;
   std::vector<CapsuleInCamera> capsules;
-  cv::Mat radiance, noise;
+  cv::Mat radiance;
+  std::vector<float> noise_bank;  // unit normal samples, drawn on first use
 
   Impl(const calibration::StereoRig& rig_in, const RenderSettings& settings_in, Background room_in)
       : rig(rig_in), settings(settings_in), room(std::move(room_in)), family(settings_in.tag_family) {
@@ -538,6 +555,9 @@ struct StereoRenderer::Impl {
                          : raster.PixelBounds(ClippedBounds(box, kBoxEdges));
     }
 
+    // Only what can reach the image is traced (the robot's legs and chest are out of view).
+    std::erase_if(capsules, [](const CapsuleInCamera& capsule) { return capsule.rect.area() == 0; });
+
     const cv::Mat& background = raster.Background(room, wall, floor, X_BC);
     background.copyTo(radiance);
     std::vector<long> square_total(cards.size(), 0), square_visible(cards.size(), 0);
@@ -609,6 +629,19 @@ struct StereoRenderer::Impl {
       const float* back = background.ptr<float>(v);
       for (int c = 0; c < region.width; ++c) {
         const int u = region.x + c;
+        const Sample& s00 = top[static_cast<std::size_t>(c)];
+        const Sample& s10 = top[static_cast<std::size_t>(c + 1)];
+        const Sample& s01 = bottom[static_cast<std::size_t>(c)];
+        const Sample& s11 = bottom[static_cast<std::size_t>(c + 1)];
+        const bool corners_agree = s00.surface == s10.surface && s00.surface == s01.surface &&
+                                   s00.surface == s11.surface;
+        // Away from the cards (whose coverage is counted at pixel centres), a pixel whose
+        // corners see one smooth surface or the background needs no centre sample.
+        if (corners_agree && (s00.surface == kBackground || tracer.Smooth(s00.surface)) &&
+            !tracer.NearCard(u, v)) {
+          if (s00.surface != kBackground) out[u] = 0.25f * (s00.value + s10.value + s01.value + s11.value);
+          continue;
+        }
         std::uint64_t in_square = 0;
         const Sample centre = tracer.Trace(raster.Inside(u, v, 0.5, 0.5), u, v, &in_square);
         for (std::uint64_t bits = in_square; bits != 0; bits &= bits - 1) {
@@ -616,13 +649,8 @@ struct StereoRenderer::Impl {
           ++square_total[i];
           if (centre.surface >> kCellBits == static_cast<int>(i) && centre.surface >= 0) ++square_visible[i];
         }
-        const Sample& s00 = top[static_cast<std::size_t>(c)];
-        const Sample& s10 = top[static_cast<std::size_t>(c + 1)];
-        const Sample& s01 = bottom[static_cast<std::size_t>(c)];
-        const Sample& s11 = bottom[static_cast<std::size_t>(c + 1)];
         const int surface = centre.surface;
-        if (s00.surface == surface && s10.surface == surface && s01.surface == surface &&
-            s11.surface == surface) {
+        if (corners_agree && s00.surface == surface) {
           if (surface == kBackground) continue;  // already the background
           out[u] = tracer.Smooth(surface)
                        ? 0.5f * centre.value + 0.125f * (s00.value + s10.value + s01.value + s11.value)
@@ -649,10 +677,22 @@ struct StereoRenderer::Impl {
       cv::GaussianBlur(radiance, radiance, cv::Size(0, 0), settings.blur_sigma_px);
     }
     if (settings.noise_sigma > 0) {
-      noise.create(radiance.size(), CV_32F);
-      cv::RNG rng(Mix(seed));
-      rng.fill(noise, cv::RNG::NORMAL, 0.0, settings.noise_sigma / settings.gain);
-      radiance += noise;
+      // The mean of two windows of a bank of unit normals at seeded offsets: white Gaussian
+      // noise per image for a fraction of the cost of drawing it afresh, read sequentially.
+      if (noise_bank.empty()) {
+        cv::Mat bank(1, static_cast<int>(kNoiseBank), CV_32F);
+        cv::RNG(0x5eed).fill(bank, cv::RNG::NORMAL, 0.0, 1.0);
+        noise_bank.assign(bank.ptr<float>(), bank.ptr<float>() + kNoiseBank);
+      }
+      const std::uint64_t state = Mix(seed);
+      const std::size_t o1 = state & (kNoiseBank - 1), o2 = (state >> 32) & (kNoiseBank - 1);
+      const float scale = static_cast<float>(settings.noise_sigma / settings.gain / std::sqrt(2.0));
+      CV_Assert(radiance.isContinuous());
+      float* pixel = radiance.ptr<float>();
+      const std::size_t count = radiance.total();
+      for (std::size_t i = 0; i < count; ++i) {
+        pixel[i] += scale * (noise_bank[(o1 + i) & (kNoiseBank - 1)] + noise_bank[(o2 + i) & (kNoiseBank - 1)]);
+      }
     }
     cv::Mat image;
     radiance.convertTo(image, CV_8U, settings.gain, settings.offset);  // rounds and saturates

@@ -37,7 +37,6 @@ void Validate(const GenerateOptions& o) {
   const auto fail = [](const std::string& option, const std::string& value, const std::string& what) {
     throw std::invalid_argument(option + ": " + value + " " + what);
   };
-  if (o.out.empty()) fail("--out", "''", "is required");
   if (!(o.rate_hz > 0) || o.rate_hz > 1000) fail("--rate", std::to_string(o.rate_hz), "Hz is not in (0, 1000]");
   if (!(o.duration_s > 0) || o.duration_s > 3600) fail("--duration", std::to_string(o.duration_s), "s is not in (0, 3600]");
   if (!(o.tag_size_m > 0) || o.tag_size_m > 1) fail("--tag-size", std::to_string(o.tag_size_m), "m is not in (0, 1]");
@@ -122,6 +121,7 @@ SyntheticSequence::Frame SyntheticSequence::Render(std::size_t k) {
 GenerateReport GenerateDataset(const GenerateOptions& options,
                                const std::function<void(std::size_t, std::size_t)>& progress) {
   const Clock::time_point start = Clock::now();
+  if (options.out.empty()) throw std::invalid_argument("--out: '' is required");
   SyntheticSequence sequence(options);
   datasets::EurocWriter writer(options.out, sequence.rig(), sequence.targets());
   GenerateReport report;
