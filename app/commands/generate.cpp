@@ -23,9 +23,12 @@ int RunGenerate(const GenerateOptions& options) {
       });
   if (bar) bar->Finish();
   const double frames = static_cast<double>(report.frames);
-  std::printf("%s: %zu stereo frames in %.2f s (%.1f frames/s; render %.1f ms, write %.1f ms per frame)\n",
-              options.out.string().c_str(), report.frames, report.seconds, frames / report.seconds,
-              1e3 * report.render_seconds / frames, 1e3 * report.write_seconds / frames);
+  // Processor time too: on a busy machine the wall clock measures the other processes.
+  std::printf("%s: %zu stereo frames in %.2f s, %.2f s CPU (%.1f frames/s; per frame: render %.1f ms, "
+              "write %.1f ms)\n",
+              options.out.string().c_str(), report.frames, report.seconds, report.cpu_seconds,
+              frames / report.seconds, 1e3 * report.render_seconds / frames,
+              1e3 * report.write_seconds / frames);
   return 0;
 }
 

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <memory>
 #include <stdexcept>
 
@@ -121,6 +122,7 @@ SyntheticSequence::Frame SyntheticSequence::Render(std::size_t k) {
 GenerateReport GenerateDataset(const GenerateOptions& options,
                                const std::function<void(std::size_t, std::size_t)>& progress) {
   const Clock::time_point start = Clock::now();
+  const std::clock_t cpu_start = std::clock();
   if (options.out.empty()) throw std::invalid_argument("--out: '' is required");
   SyntheticSequence sequence(options);
   datasets::EurocWriter writer(options.out, sequence.rig(), sequence.targets());
@@ -148,6 +150,7 @@ GenerateReport GenerateDataset(const GenerateOptions& options,
   }
   writer.Close();
   report.seconds = Seconds(Clock::now() - start);
+  report.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   return report;
 }
 

@@ -65,10 +65,11 @@ class SyntheticSequence {
   std::unique_ptr<Impl> impl_;
 };
 
-// Invariant: frames == number of stereo pairs written; the times add up to at most seconds.
+// Invariant: frames == number of stereo pairs written; render + write <= seconds.
 struct GenerateReport {
   std::size_t frames = 0;
   double seconds = 0;         // wall time of the whole run [s]
+  double cpu_seconds = 0;     // processor time of the whole run [s] (one core: <= seconds)
   double render_seconds = 0;  // of which rendering [s]
   double write_seconds = 0;   // of which PNG encoding and csv writing [s]
 };
