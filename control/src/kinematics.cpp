@@ -1,6 +1,7 @@
 #include "pointguard/control/kinematics.h"
 
 #include <cassert>
+#include <cmath>
 
 namespace pointguard::control {
 namespace {
@@ -14,12 +15,21 @@ Vector3d JointColumn(const RobotModel& model, const KinematicsWorkspace& ws, int
   return axis.cross(p_WP - ws.origin_W(j));
 }
 
+// Rotation by angle q about the unit axis u (Rodrigues: c I + s [u]x + (1 - c) u u^T).
+Eigen::Matrix3d AxisRotation(const Vector3d& u, double q) {
+  const double c = std::cos(q), s = std::sin(q), t = 1.0 - c;
+  Eigen::Matrix3d R;
+  R << t * u.x() * u.x() + c, t * u.x() * u.y() - s * u.z(), t * u.x() * u.z() + s * u.y(),
+      t * u.x() * u.y() + s * u.z(), t * u.y() * u.y() + c, t * u.y() * u.z() - s * u.x(),
+      t * u.x() * u.z() - s * u.y(), t * u.y() * u.z() + s * u.x(), t * u.z() * u.z() + c;
+  return R;
+}
+
 }  // namespace
 
 KinematicsWorkspace::KinematicsWorkspace(const RobotModel& model)
     : q_(model.rest_configuration()),
       X_WL_(static_cast<size_t>(model.num_joints()), Eigen::Isometry3d::Identity()),
-      X_BL_(static_cast<size_t>(model.num_joints()), Eigen::Isometry3d::Identity()),
       axis_W_(static_cast<size_t>(model.num_joints()), Vector3d::UnitZ()),
       origin_W_(static_cast<size_t>(model.num_joints()), Vector3d::Zero()) {
   ForwardKinematics(model, q_, *this);
@@ -32,14 +42,31 @@ void ForwardKinematics(const RobotModel& model, const Eigen::Ref<const Eigen::Ve
   for (const int j : model.topological_order()) {
     const Joint& joint = model.joint(j);
     const auto i = static_cast<size_t>(j);
-    const Eigen::Isometry3d X_PJ = JointTransform(joint, q[j]);
-    ws.X_WL_[i] = joint.parent == kWorld ? X_PJ : ws.X_WL_[static_cast<size_t>(joint.parent)] * X_PJ;
-    ws.axis_W_[i] = ws.X_WL_[i].linear() * joint.axis;
-    ws.origin_W_[i] = ws.X_WL_[i].translation();
+    // X_PJ = X_PJ0 * motion(q), composed on rotation and translation directly: this loop is
+    // most of the cost of a control step's kinematics.
+    Eigen::Matrix3d R_PJ;
+    Vector3d p_PJ = joint.X_PJ0.translation();
+    if (joint.type == JointType::kRevolute) {
+      R_PJ.noalias() = joint.X_PJ0.linear() * AxisRotation(joint.axis, q[j]);
+    } else {
+      R_PJ = joint.X_PJ0.linear();
+      p_PJ.noalias() += R_PJ * (q[j] * joint.axis);
+    }
+    Eigen::Isometry3d& X_WJ = ws.X_WL_[i];
+    if (joint.parent == kWorld) {
+      X_WJ.linear() = R_PJ;
+      X_WJ.translation() = p_PJ;
+    } else {
+      const Eigen::Isometry3d& X_WP = ws.X_WL_[static_cast<size_t>(joint.parent)];
+      X_WJ.linear().noalias() = X_WP.linear() * R_PJ;
+      X_WJ.translation().noalias() = X_WP.linear() * p_PJ;
+      X_WJ.translation() += X_WP.translation();
+    }
+    ws.axis_W_[i].noalias() = X_WJ.linear() * joint.axis;
+    ws.origin_W_[i] = X_WJ.translation();
   }
   ws.X_WB_ = ws.X_WL(model.base_link());
   ws.X_BW_ = ws.X_WB_.inverse(Eigen::Isometry);
-  for (size_t i = 0; i < ws.X_WL_.size(); ++i) ws.X_BL_[i] = ws.X_BW_ * ws.X_WL_[i];
 }
 
 void PointJacobian(const RobotModel& model, const KinematicsWorkspace& ws, int link,

@@ -12,7 +12,7 @@
 
 namespace pointguard::control {
 
-// Every link frame in W and in B, with each joint's axis and origin in W, for one q.
+// Every link frame in W (and in B on demand), with each joint's axis and origin in W, for one q.
 class KinematicsWorkspace {
  public:
   explicit KinematicsWorkspace(const RobotModel& model);
@@ -22,10 +22,9 @@ class KinematicsWorkspace {
   const Eigen::Isometry3d& X_WL(int link) const {
     return link == kWorld ? identity_ : X_WL_[static_cast<size_t>(link)];
   }
-  // Pose of link `link` in the heel frame B; X_BW for kWorld.
-  const Eigen::Isometry3d& X_BL(int link) const {
-    return link == kWorld ? X_BW_ : X_BL_[static_cast<size_t>(link)];
-  }
+  // Pose of link `link` in the heel frame B; X_BW for kWorld. Composed on demand: the
+  // control step needs few of them, FK would spend a product per link on all.
+  Eigen::Isometry3d X_BL(int link) const { return X_BW_ * X_WL(link); }
   const Eigen::Isometry3d& X_WB() const { return X_WB_; }
   const Eigen::Isometry3d& X_BW() const { return X_BW_; }
   // Joint j's axis (unit) and a point on it (its frame origin), in W.
@@ -40,7 +39,6 @@ class KinematicsWorkspace {
                                 KinematicsWorkspace&);
   Eigen::VectorXd q_;
   std::vector<Eigen::Isometry3d> X_WL_;
-  std::vector<Eigen::Isometry3d> X_BL_;
   std::vector<Eigen::Vector3d> axis_W_;
   std::vector<Eigen::Vector3d> origin_W_;
   Eigen::Isometry3d X_WB_ = Eigen::Isometry3d::Identity();
