@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <opencv2/imgproc.hpp>
+
 #include "pointguard/robot_sim/stereo_renderer.h"
 
 namespace pointguard::robot_sim {
@@ -185,6 +187,26 @@ TEST(StereoRenderer, SameSeedSameImagesAndNoiseHasTheRequestedSigma) {
   cv::meanStdDev(difference, mean, sigma);
   EXPECT_NEAR(sigma[0] / std::sqrt(2.0), 4.0, 0.15);
   EXPECT_NEAR(mean[0], 0.0, 0.1);
+}
+
+TEST(StereoRenderer, BlurSoftensEdgesAndGainScalesBrightness) {
+  Scene scene;
+  scene.targets.push_back({4, At({0.0, 0.0, 0.5})});
+  const auto sharpest_step = [](const cv::Mat& image) {
+    cv::Mat dx;
+    cv::Sobel(image, dx, CV_32F, 1, 0, 1);
+    double low, high;
+    cv::minMaxLoc(cv::abs(dx), &low, &high);
+    return high;
+  };
+  const cv::Mat sharp = MakeRenderer().Render(scene, 0).left.image;
+  RenderSettings blurred;
+  blurred.blur_sigma_px = 1.5;
+  EXPECT_LT(sharpest_step(MakeRenderer(blurred).Render(scene, 0).left.image), 0.6 * sharpest_step(sharp));
+  RenderSettings dim;
+  dim.gain = 0.5;
+  const cv::Mat dark = MakeRenderer(dim).Render(scene, 0).left.image;
+  EXPECT_NEAR(cv::mean(dark)[0], 0.5 * cv::mean(sharp)[0], 0.6) << "grey = gain * radiance";
 }
 
 TEST(StereoRenderer, BackgroundFollowsAMovingHead) {
