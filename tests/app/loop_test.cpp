@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <chrono>
 #include <cmath>
 #include <new>
 #include <random>
@@ -15,6 +16,8 @@
 #include "pointguard/app/record/log_row.h"
 #include "pointguard/app/runtime/clock.h"
 #include "pointguard/app/runtime/lockstep_scheduler.h"
+#include "pointguard/app/runtime/periodic_thread.h"
+#include "pointguard/app/spsc_queue.h"
 #include "pointguard/app/runtime/realtime.h"
 #include "runtime_alloc_counter.h"
 
@@ -283,6 +286,37 @@ TEST(LockstepScheduler, IdenticalInputsGiveBitIdenticalLogs) {
   EXPECT_EQ(first, second) << "lockstep runs must repeat bit for bit";
   EXPECT_NE(first, RunMiniatureLoop(60 * kNsPerMillisecond))
       << "the modelled latency must change the run";
+}
+
+// The --realtime pattern: another thread hands samples to the control thread through a
+// lock-free queue; the control thread drains it every tick and stops on the flag.
+TEST(PeriodicThread, DrainsALockFreeHandOffEveryTickAndStopsOnTheFlag) {
+  std::atomic<bool> stop{false};
+  SpscQueue<int> samples(16);
+  std::vector<int> received;
+  received.reserve(200);
+  {
+    PeriodicThread control(
+        {.period_ns = kNsPerMillisecond, .max_ticks = 5'000}, {.fifo = true, .fifo_priority = 10, .lock_memory = false},
+        [&](const TickInfo&) {
+          int sample = 0;
+          while (samples.TryPop(&sample)) received.push_back(sample);
+          return true;
+        },
+        stop);
+    for (int i = 0; i < 200; ++i) {
+      while (!samples.TryPush(i)) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    while (samples.Size() > 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    stop.store(true);
+    control.Join();
+    EXPECT_LT(control.stats().ticks, 5'000) << "the flag, not max_ticks, ended the loop";
+    EXPECT_GT(control.stats().ticks, 0);
+    EXPECT_TRUE(control.realtime().fifo_requested);
+    EXPECT_FALSE(control.realtime().mlock_requested);
+  }
+  ASSERT_EQ(received.size(), 200u) << "every sample handed over must arrive";
+  for (int i = 0; i < 200; ++i) ASSERT_EQ(received[static_cast<std::size_t>(i)], i) << "in order";
 }
 
 }  // namespace

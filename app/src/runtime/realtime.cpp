@@ -8,6 +8,17 @@
 #include <cstring>
 
 namespace pointguard::app {
+namespace {
+// Touches this much of the calling thread's stack once memory is locked, so the first deep
+// call in the loop does not page-fault it in (the usual PREEMPT_RT practice).
+constexpr std::size_t kStackPrefaultBytes = 256 * 1024;
+
+void PrefaultStack() {
+  unsigned char stack[kStackPrefaultBytes];
+  volatile unsigned char* page = stack;  // volatile stores: the compiler cannot drop them
+  for (std::size_t i = 0; i < kStackPrefaultBytes; i += 4096) page[i] = 0;
+}
+}  // namespace
 
 std::string RealtimeReport::Describe() const {
   const auto part = [](bool requested, bool granted, const std::string& detail) {
@@ -41,7 +52,11 @@ RealtimeReport ApplyRealtime(const RealtimeOptions& options) {
   report.mlock_requested = options.lock_memory;
   if (options.lock_memory) {
     report.mlock_granted = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
-    if (!report.mlock_granted) report.mlock_detail = std::strerror(errno);
+    if (report.mlock_granted) {
+      PrefaultStack();
+    } else {
+      report.mlock_detail = std::strerror(errno);
+    }
   }
   return report;
 }

@@ -13,7 +13,8 @@ struct RealtimeOptions {
   bool fifo = true;        // try SCHED_FIFO for the calling thread
   int fifo_priority = 80;  // 1..99; below the kernel's own threaded IRQ handlers (50 is
                            // their default, but on a PREEMPT_RT kernel they would preempt us)
-  bool lock_memory = true; // try mlockall(MCL_CURRENT | MCL_FUTURE): no page faults later
+  bool lock_memory = true; // try mlockall(MCL_CURRENT | MCL_FUTURE) and prefault 256 KiB of
+                           // the calling thread's stack: no page faults in the loop later
 };
 
 // What was asked for and what was granted. Invariant: `*_granted` implies `*_requested`;
