@@ -1,0 +1,73 @@
+#pragma once
+// `pointguard track --dataset DIR --out DIR`: perception alone over a recorded dataset.
+//   OUT/targets.csv   "#timestamp [ns],id,p_BT_x [m],p_BT_y [m],p_BT_z [m]" (the ground-truth
+//                     columns), one row per target per frame in which it is tracked or coasting
+//   OUT/summary.json  frames, detection rate per target, errors against the ground truth when
+//                     the dataset has it, processing time per frame
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "pointguard/datasets/euroc_dataset.h"
+#include "pointguard/perception/target_perception.h"
+
+namespace pointguard::perception {
+
+struct TrackOptions {
+  std::filesystem::path dataset;
+  std::filesystem::path out;
+  TargetPerceptionSettings settings;
+};
+
+// Per target. Invariant: detection_rate = triangulated_visible / fully_visible (fully visible:
+// all four corners seen unoccluded by both cameras according to targets0/corners.csv; every
+// frame when the dataset has no corner truth); the error statistics are over the rows of
+// targets.csv that have a ground-truth row at the same timestamp.
+struct TargetTrackSummary {
+  int id = 0;
+  datasets::Hand hand = datasets::Hand::kRight;
+  std::size_t fully_visible = 0;         // frames
+  std::size_t triangulated_visible = 0;  // of those, frames with a triangulated sighting
+  std::size_t triangulated = 0;          // all frames with a triangulated sighting
+  std::size_t one_eye_only = 0;          // frames where only one eye decoded the id
+  std::size_t rejected = 0;              // frames where both eyes saw it but the checks failed
+  std::size_t rows = 0;                  // rows written to targets.csv
+  std::size_t lost_frames = 0;           // frames in state lost
+  double detection_rate = 0;
+  std::optional<double> rmse_m, p95_m;      // tracker output vs ground truth [m]
+  std::optional<double> rmse_depth_ratio;   // rms of |error| / true depth (C0 z)
+  std::optional<double> sighting_rmse_m;    // raw triangulated sightings vs ground truth [m]
+  std::size_t outliers = 0;  // triangulated sightings more than 5 cm from the ground truth
+};
+
+struct TrackSummary {
+  std::string dataset;
+  std::size_t frames = 0;         // delivered and processed
+  std::size_t dropped = 0;        // frames the source could not deliver
+  std::size_t out_of_order = 0;   // frames older than their predecessor, ignored
+  std::size_t full_frame_searches = 0;
+  std::vector<std::string> drop_messages;  // the first few
+  std::vector<TargetTrackSummary> targets;
+  double decode_ms_median = 0, decode_ms_p99 = 0;        // image reading per frame
+  double processing_ms_median = 0, processing_ms_p99 = 0;  // detection + tracking per frame
+  double wall_s = 0;              // the whole run
+  double dataset_s = 0;           // time spanned by the dataset
+  double real_time_factor = 0;    // dataset_s / wall_s
+};
+
+nlohmann::json ToJson(const TrackSummary& summary);
+
+// Reads the dataset, runs TargetPerception on every frame and writes OUT. Bad frames are
+// reported on `log` and counted; the run continues. Throws std::runtime_error for a dataset
+// that cannot be opened (naming the file) or one without targets0/sensor.yaml.
+// `progress(done, total)` is called after every frame when given.
+TrackSummary RunTrack(const TrackOptions& options, std::ostream& log,
+                      const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+}  // namespace pointguard::perception
