@@ -7,16 +7,29 @@
 namespace pointguard::app::dds {
 
 StatePublisher::StatePublisher(const Participant& participant, StatePublisherConfig config)
-    : joint_states_(participant, kJointStatesTopic, std::move(config.joint_names)),
-      collision_(participant, kCollisionTopic, std::move(config.segment_names)),
-      targets_(participant, kTargetsTopic),
-      target_right_(participant, kTargetRightTopic),
-      target_left_(participant, kTargetLeftTopic),
-      joint_state_queue_(config.queue_capacity),
+    : joint_state_queue_(config.queue_capacity),
       collision_queue_(config.queue_capacity),
       targets_queue_(config.queue_capacity),
-      poll_period_ns_(config.poll_period_ns),
-      thread_([this] { Run(); }) {}
+      poll_period_ns_(config.poll_period_ns) {
+  if (config.publish_robot_state) {
+    joint_states_.emplace(participant, kJointStatesTopic, std::move(config.joint_names));
+    collision_.emplace(participant, kCollisionTopic, std::move(config.segment_names));
+  }
+  if (config.publish_targets) {
+    targets_.emplace(participant, kTargetsTopic);
+    target_right_.emplace(participant, kTargetRightTopic);
+    target_left_.emplace(participant, kTargetLeftTopic);
+  }
+  thread_ = std::thread([this] { Run(); });
+}
+
+std::uint32_t StatePublisher::MatchedJointStateReaders() const {
+  return joint_states_ ? joint_states_->MatchedReaders() : 0;
+}
+
+std::uint32_t StatePublisher::MatchedTargetsReaders() const {
+  return targets_ ? targets_->MatchedReaders() : 0;
+}
 
 StatePublisher::~StatePublisher() {
   stop_.store(true, std::memory_order_release);
@@ -30,6 +43,7 @@ void StatePublisher::Wake() noexcept {
 }
 
 bool StatePublisher::PushJointState(const JointStateSample& sample) noexcept {
+  if (!joint_states_) return false;
   if (!joint_state_queue_.TryPush(sample)) {
     dropped_.fetch_add(1, std::memory_order_relaxed);
     return false;
@@ -40,6 +54,7 @@ bool StatePublisher::PushJointState(const JointStateSample& sample) noexcept {
 }
 
 bool StatePublisher::PushCollisionStatus(const CollisionStatusSample& sample) noexcept {
+  if (!collision_) return false;
   if (!collision_queue_.TryPush(sample)) {
     dropped_.fetch_add(1, std::memory_order_relaxed);
     return false;
@@ -50,6 +65,7 @@ bool StatePublisher::PushCollisionStatus(const CollisionStatusSample& sample) no
 }
 
 bool StatePublisher::PushTargets(const TargetsSample& sample) noexcept {
+  if (!targets_) return false;
   if (!targets_queue_.TryPush(sample)) {
     dropped_.fetch_add(1, std::memory_order_relaxed);
     return false;
@@ -65,22 +81,22 @@ std::size_t StatePublisher::Drain() {
     (ok ? *written : write_errors_).fetch_add(1, std::memory_order_relaxed);
   };
   while (const JointStateSample* sample = joint_state_queue_.Front()) {
-    count(joint_states_.Write(*sample), &joint_states_written_);
+    count(joint_states_->Write(*sample), &joint_states_written_);
     joint_state_queue_.Pop();
     ++drained;
   }
   while (const CollisionStatusSample* sample = collision_queue_.Front()) {
-    count(collision_.Write(*sample), &collision_written_);
+    count(collision_->Write(*sample), &collision_written_);
     collision_queue_.Pop();
     ++drained;
   }
   while (const TargetsSample* sample = targets_queue_.Front()) {
-    count(targets_.Write(*sample), &targets_written_);
+    count(targets_->Write(*sample), &targets_written_);
     for (const Hand hand : {Hand::kRight, Hand::kLeft}) {
       for (std::uint32_t i = 0; i < sample->count && i < TargetsSample::kCapacity; ++i) {
         const TargetSample& target = sample->targets[i];
         if (target.hand != hand) continue;
-        Writer<PointStampedSample>& writer = hand == Hand::kRight ? target_right_ : target_left_;
+        Writer<PointStampedSample>& writer = hand == Hand::kRight ? *target_right_ : *target_left_;
         count(writer.Write({target.stamp_ns, target.p_BT}), &points_written_);
         break;
       }

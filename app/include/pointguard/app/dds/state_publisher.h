@@ -14,6 +14,7 @@
 //                           hand -> rt/pointguard/target_right|left (perception rate)
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -31,6 +32,10 @@ struct StatePublisherConfig {
   std::size_t queue_capacity = 64;         // samples per stream: 320 ms of control ticks
   // [ns] between the publisher thread's polls; 0 wakes it on every push instead.
   std::int64_t poll_period_ns = 1'000'000;
+  // Which topics this process owns: a control process publishes the robot state, a
+  // perception process the targets. A Push* of a stream that is off returns false.
+  bool publish_robot_state = true;  // rt/joint_states, rt/pointguard/collision
+  bool publish_targets = true;      // rt/pointguard/targets, rt/pointguard/target_right|left
 };
 
 struct StatePublisherStats {
@@ -62,19 +67,20 @@ class StatePublisher {
   bool Flush(std::int64_t timeout_ns) const;
 
   StatePublisherStats stats() const;
-  // Readers matched on rt/joint_states (for waiting on discovery).
-  std::uint32_t MatchedJointStateReaders() const { return joint_states_.MatchedReaders(); }
+  // Readers matched on rt/joint_states and rt/pointguard/targets (for waiting on discovery).
+  std::uint32_t MatchedJointStateReaders() const;
+  std::uint32_t MatchedTargetsReaders() const;
 
  private:
   void Wake() noexcept;
   void Run();
   std::size_t Drain();
 
-  Writer<JointStateSample> joint_states_;
-  Writer<CollisionStatusSample> collision_;
-  Writer<TargetsSample> targets_;
-  Writer<PointStampedSample> target_right_;
-  Writer<PointStampedSample> target_left_;
+  std::optional<Writer<JointStateSample>> joint_states_;
+  std::optional<Writer<CollisionStatusSample>> collision_;
+  std::optional<Writer<TargetsSample>> targets_;
+  std::optional<Writer<PointStampedSample>> target_right_;
+  std::optional<Writer<PointStampedSample>> target_left_;
 
   SpscQueue<JointStateSample> joint_state_queue_;
   SpscQueue<CollisionStatusSample> collision_queue_;

@@ -1,0 +1,53 @@
+#pragma once
+// `pointguard control-node`: the control half of the two-process deployment.
+//
+// Runs the 200 Hz collision-avoiding controller on the simulated robot (KinematicSim), in
+// real time on the steady clock. Targets and Commands arrive over DDS through the input
+// gate (InputSubscriber); the state leaves through the StatePublisher: rt/joint_states
+// (every joint of the model) and rt/pointguard/collision, every tick.
+//
+// A hand whose target has not been refreshed for the gate's max_age (perception died, the
+// tag left the view) is lost: the controller holds its last goal (the tracker's hold_last
+// policy) and resumes as soon as fresh targets arrive. With no target at all it holds the
+// initial posture. A manual target (Command SET_MANUAL_TARGET) overrides perception for its
+// hand until CLEAR_MANUAL_TARGET. The heel stays at rest, so B coincides with W.
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+
+#include "pointguard/app/dds/domain.h"
+#include "pointguard/app/dds/input_subscriber.h"
+#include "pointguard/app/dds/state_publisher.h"
+#include "pointguard/app/dds/target_gate.h"
+
+namespace pointguard::app::dds {
+
+struct ControlNodeOptions {
+  std::uint32_t domain_id = 0;
+  DomainConfig config;
+  std::filesystem::path model;  // robot model YAML; empty: robot_sim/models/humanoid.yaml
+  double duration = 0.0;        // [s]; 0 runs until SIGINT/SIGTERM
+  TargetGateConfig gate;
+};
+
+// What a run did. Invariant: ticks == published.joint_states_written + dropped joint states
+// (+ write errors) once the publisher has flushed.
+struct ControlNodeReport {
+  std::int64_t ticks = 0;
+  std::int64_t missed_deadlines = 0;  // ticks that started later than one period late
+  std::int64_t lost_events = 0;       // a hand's target went stale
+  std::int64_t resumed_events = 0;    // a lost hand got a fresh target again
+  std::int64_t commands_applied = 0;
+  std::int64_t invalid_steps = 0;     // Step() statuses other than ok
+  double min_distance = 0.0;          // [m] smallest closest-pair distance of the run
+  InputSubscriberStats input;
+  StatePublisherStats published;
+};
+
+// Runs until the duration ends or a stop is requested; logs events to `log`.
+ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* log);
+
+// The report as the lines `pointguard control-node` prints at its end.
+void PrintControlNodeReport(const ControlNodeReport& report, std::FILE* out);
+
+}  // namespace pointguard::app::dds
