@@ -97,8 +97,8 @@ Figure Fig7Figure(const LogTable& log, const RunPlotParams& params, const std::s
   blend.series.push_back({.label = "blending f(d)", .x = t_s, .y = log.Doubles("f_d"), .color = kGreen});
   figure.panels.push_back(std::move(blend));
 
-  for (const PairSwitch& s : FindPairSwitches(log)) {
-    figure.events.push_back({.x = s.t_s, .label = s.to});
+  if (log.HasColumn("closest_a") && log.HasColumn("closest_b")) {
+    for (const PairSwitch& s : FindPairSwitches(log)) figure.events.push_back({.x = s.t_s, .label = s.to});
   }
   return figure;
 }

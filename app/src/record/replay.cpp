@@ -44,10 +44,11 @@ std::string ReRun(const ReplayOptions& options) {
                              "); use --against LOG to compare two logs");
   }
   const fs::path out = options.out_dir.empty() ? fs::path(options.run_dir) / "replay" : fs::path(options.out_dir);
-  if (fs::equivalent(fs::absolute(out), fs::absolute(options.run_dir))) {
+  if (fs::weakly_canonical(out) == fs::weakly_canonical(options.run_dir)) {
     throw std::runtime_error(out.string() + ": the replay would overwrite the recorded run");
   }
-  fs::remove_all(out);
+  // Nothing is deleted: the re-run overwrites its own files, so a mistyped --out cannot
+  // remove anything.
   fs::create_directories(out);
   it->second(ReplayRequest{options.run_dir, summary, out.string()});
   return (out / "log.csv").string();

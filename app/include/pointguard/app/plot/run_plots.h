@@ -8,7 +8,7 @@
 //   force_n   [N]         virtual force F of collision avoidance (Eq. 4)
 //   f_d       [1]         blending coefficient f(d) in [0, 1] (Eq. 14)
 //   zone      text/int    zone of d (not needed by the plots)
-//   closest_a, closest_b  text: segment names of the closest pair
+//   closest_a, closest_b  text: segment names of the closest pair (optional: pair switches)
 // Optional:
 //   err_right_m, err_left_m  [m]  hand-target errors       -> hand_error.png
 //   target_<s>, true_<s>     [m]  tracked and true targets -> targets.png (one panel per <s>)
@@ -42,7 +42,7 @@ struct PairSwitch {
 std::vector<PairSwitch> FindPairSwitches(const LogTable& log);
 
 // Fig. 7: F over time; d with d_a, d_b and the zones; f(d); closest-pair switches marked.
-// Throws std::runtime_error naming the file when a required column is missing.
+// Throws std::runtime_error naming the file when t_ns, d_m, force_n or f_d is missing.
 Figure Fig7Figure(const LogTable& log, const RunPlotParams& params, const std::string& title);
 // nullopt when the log has no err_right_m / err_left_m (resp. no target_<s>/true_<s> pair).
 std::optional<Figure> HandErrorFigure(const LogTable& log, const std::string& title);

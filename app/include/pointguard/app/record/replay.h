@@ -18,7 +18,7 @@ namespace pointguard::app {
 struct ReplayRequest {
   std::string recorded_dir{};  // the run being replayed
   nlohmann::json summary{};    // its summary.json
-  std::string out_dir{};       // where the re-run writes its log.csv (exists, empty)
+  std::string out_dir{};       // where the re-run writes its log.csv (exists; files are overwritten)
 };
 // Re-runs the recorded run into request.out_dir; throws on bad input.
 using ReplayRunner = std::function<void(const ReplayRequest& request)>;
