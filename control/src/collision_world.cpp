@@ -90,8 +90,8 @@ void CollisionWorld::SetPrimitive(int s, int k, const Primitive& primitive_S) {
 }
 
 void CollisionWorld::UpdatePoses(const KinematicsWorkspace& ws) {
+  // Disabled segments too (it costs little), so that Distance() is current for every segment.
   for (const Entry& e : segments_) {
-    if (!e.enabled) continue;
     const Eigen::Isometry3d X_WS = ws.X_WL(e.link) * e.X_LS;
     for (int k = e.first; k < e.first + e.count; ++k) {
       const Primitive& p_S = primitives_S_[static_cast<size_t>(k)];

@@ -83,7 +83,7 @@ class CollisionWorld {
   void SetPrimitive(int s, int k, const Primitive& primitive_S);
   int num_primitives(int s) const { return segments_[static_cast<size_t>(s)].count; }
 
-  // Recomputes every enabled segment's primitives in W from the link poses in ws.
+  // Recomputes every segment's primitives in W from the link poses in ws.
   void UpdatePoses(const KinematicsWorkspace& ws);
   // The primitives of segment s in W as of the last UpdatePoses (for drawing and tests).
   std::span<const Primitive> WorldPrimitives(int s) const;
