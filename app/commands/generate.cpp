@@ -55,6 +55,9 @@ const bool kRegistered = pointguard::app::RegisterCommand(
           ->capture_default_str();
       cmd.add_option("--brightness", opts->gain, "brightness gain (1 = nominal exposure)")
           ->capture_default_str();
+      cmd.add_option("--exposure", opts->exposure_s,
+                     "exposure time [s] for motion blur, e.g. 0.01 (0 = none; 5 samples)")
+          ->capture_default_str();
       cmd.add_option("--tag-size", opts->tag_size_m, "tag size at the outer black edge [m]")
           ->capture_default_str();
       cmd.add_option("--background", opts->background_photo,

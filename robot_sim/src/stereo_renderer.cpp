@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
@@ -461,7 +462,7 @@ struct StereoRenderer::Impl {
   std::array<std::unique_ptr<CameraRaster>, 2> rasters;
   std::vector<CardInCamera> cards;
   std::vector<CapsuleInCamera> capsules;
-  cv::Mat radiance;
+  cv::Mat radiance, exposure_sum;
   std::vector<float> noise_bank;  // unit normal samples, drawn on first use
 
   Impl(const calibration::StereoRig& rig_in, const RenderSettings& settings_in, Background room_in)
@@ -495,8 +496,30 @@ struct StereoRenderer::Impl {
     return cells;
   }
 
-  CameraView RenderCamera(int index, const Scene& scene, const Eigen::Isometry3d& X_BC,
+  // The exposure's mean radiance, developed into an image; the truth of its middle scene.
+  CameraView RenderCamera(int index, std::span<const Scene> exposure, const Eigen::Isometry3d& X_BC,
                           std::uint64_t seed) {
+    const std::size_t middle = exposure.size() / 2;
+    CameraView view;
+    if (exposure.size() == 1) {
+      view = Draw(index, exposure[0], X_BC);
+    } else {
+      exposure_sum.create(rasters[static_cast<std::size_t>(index)]->height(),
+                          rasters[static_cast<std::size_t>(index)]->width(), CV_32F);
+      exposure_sum.setTo(0);
+      for (std::size_t i = 0; i < exposure.size(); ++i) {
+        CameraView drawn = Draw(index, exposure[i], X_BC);
+        if (i == middle) view = std::move(drawn);
+        exposure_sum += radiance;
+      }
+      exposure_sum.convertTo(radiance, CV_32F, 1.0 / static_cast<double>(exposure.size()));
+    }
+    view.image = Develop(seed);
+    return view;
+  }
+
+  // Renders one scene's radiance into `radiance` and returns its truth (no image yet).
+  CameraView Draw(int index, const Scene& scene, const Eigen::Isometry3d& X_BC) {
     CameraRaster& raster = *rasters[static_cast<std::size_t>(index)];
     const CameraModel& camera = raster.camera();
     const Eigen::Isometry3d X_CB = X_BC.inverse();
@@ -599,7 +622,6 @@ struct StereoRenderer::Impl {
                               : TargetVisibility::kOccluded;
     }
 
-    view.image = Develop(seed);
     return view;
   }
 
@@ -706,16 +728,24 @@ StereoRenderer::StereoRenderer(const calibration::StereoRig& rig, const RenderSe
 
 StereoRenderer::~StereoRenderer() = default;
 
-StereoView StereoRenderer::Render(const Scene& scene, const Eigen::Isometry3d& X_BC0,
+StereoView StereoRenderer::Render(std::span<const Scene> exposure, const Eigen::Isometry3d& X_BC0,
                                   std::uint64_t noise_seed) {
-  if (scene.targets.size() > static_cast<std::size_t>(kMaxTargets)) {
-    throw std::invalid_argument("StereoRenderer: " + std::to_string(scene.targets.size()) +
-                                " targets, at most " + std::to_string(kMaxTargets));
+  if (exposure.empty()) throw std::invalid_argument("StereoRenderer: an exposure needs a scene");
+  for (const Scene& scene : exposure) {
+    if (scene.targets.size() > static_cast<std::size_t>(kMaxTargets)) {
+      throw std::invalid_argument("StereoRenderer: " + std::to_string(scene.targets.size()) +
+                                  " targets, at most " + std::to_string(kMaxTargets));
+    }
   }
   StereoView view;
-  view.left = impl_->RenderCamera(0, scene, X_BC0, Mix(2 * noise_seed));
-  view.right = impl_->RenderCamera(1, scene, X_BC0 * impl_->rig.X_C0C1(), Mix(2 * noise_seed + 1));
+  view.left = impl_->RenderCamera(0, exposure, X_BC0, Mix(2 * noise_seed));
+  view.right = impl_->RenderCamera(1, exposure, X_BC0 * impl_->rig.X_C0C1(), Mix(2 * noise_seed + 1));
   return view;
+}
+
+StereoView StereoRenderer::Render(const Scene& scene, const Eigen::Isometry3d& X_BC0,
+                                  std::uint64_t noise_seed) {
+  return Render(std::span<const Scene>(&scene, 1), X_BC0, noise_seed);
 }
 
 StereoView StereoRenderer::Render(const Scene& scene, std::uint64_t noise_seed) {

@@ -112,6 +112,21 @@ TEST(Generate, OccludedScenarioRecordsTheOcclusion) {
   EXPECT_GT(visible, 0) << "and is clear of it before and after";
 }
 
+TEST(Generate, MotionBlurKeepsTheFrameTimeTruth) {
+  app::GenerateOptions options = SmallRun("fast", FreshDir("blur"));
+  options.noise_sigma = 0;
+  app::SyntheticSequence sharp(options);
+  options.exposure_s = 0.02;
+  app::SyntheticSequence blurred(options);
+  const app::SyntheticSequence::Frame a = sharp.Render(3), b = blurred.Render(3);
+  EXPECT_TRUE(a.X_BT[0].isApprox(b.X_BT[0], 0));
+  EXPECT_EQ(a.view.left.targets[0].corners_px[0], b.view.left.targets[0].corners_px[0]);
+  EXPECT_GT(cv::norm(a.view.left.image, b.view.left.image, cv::NORM_INF), 30)
+      << "a target moving ~1 m/s smears over 20 ms";
+  options.exposure_s = 0.2;  // longer than the 0.1 s frame period
+  EXPECT_THROW(app::SyntheticSequence{options}, std::invalid_argument);
+}
+
 TEST(Generate, BadOptionsNameTheOption) {
   app::GenerateOptions options = SmallRun("arc", FreshDir("bad"));
   options.rate_hz = -1;

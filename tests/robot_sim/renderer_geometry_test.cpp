@@ -209,6 +209,26 @@ TEST(StereoRenderer, BlurSoftensEdgesAndGainScalesBrightness) {
   EXPECT_NEAR(cv::mean(dark)[0], 0.5 * cv::mean(sharp)[0], 0.6) << "grey = gain * radiance";
 }
 
+TEST(StereoRenderer, ExposureAveragesMotionAndKeepsTheMiddleTruth) {
+  StereoRenderer renderer = MakeRenderer();
+  std::vector<Scene> exposure(5);
+  for (std::size_t j = 0; j < exposure.size(); ++j) {
+    // 2.5 mm per sample at 0.5 m: 2.5 px steps, a 10 px smear in all.
+    exposure[j].targets.push_back({4, At({0.0025 * (static_cast<double>(j) - 2), 0.0, 0.5})});
+  }
+  const Eigen::Isometry3d X_BC0 = renderer.rig().X_BC0;
+  const StereoView blurred = renderer.Render(exposure, X_BC0, 0);
+  const StereoView middle = renderer.Render(exposure[2], X_BC0, 0);
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(blurred.left.targets[0].corners_px[k], middle.left.targets[0].corners_px[k]);
+  }
+  EXPECT_GT(cv::norm(blurred.left.image, middle.left.image, cv::NORM_INF), 50) << "edges smear";
+  const std::vector<Scene> still(3, exposure[2]);
+  EXPECT_LE(cv::norm(renderer.Render(still, X_BC0, 0).left.image, middle.left.image, cv::NORM_INF), 1)
+      << "an exposure of a still scene is that scene";
+  EXPECT_THROW(renderer.Render(std::span<const Scene>(), X_BC0, 0), std::invalid_argument);
+}
+
 TEST(StereoRenderer, BackgroundFollowsAMovingHead) {
   const calibration::StereoRig rig = PinholeRig();
   StereoRenderer renderer(rig, {}, MakeBackground(DefaultBackgroundPhoto(), 3));

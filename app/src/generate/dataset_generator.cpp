@@ -5,6 +5,7 @@
 #include <ctime>
 #include <memory>
 #include <stdexcept>
+#include <vector>
 
 #include "pointguard/control/kinematics.h"
 #include "pointguard/datasets/euroc_dataset.h"
@@ -40,6 +41,9 @@ void Validate(const GenerateOptions& o) {
   };
   if (!(o.rate_hz > 0) || o.rate_hz > 1000) fail("--rate", std::to_string(o.rate_hz), "Hz is not in (0, 1000]");
   if (!(o.duration_s > 0) || o.duration_s > 3600) fail("--duration", std::to_string(o.duration_s), "s is not in (0, 3600]");
+  if (!(o.exposure_s >= 0) || o.exposure_s * o.rate_hz > 1) {
+    fail("--exposure", std::to_string(o.exposure_s), "s is not in [0, 1 / rate]");
+  }
   if (!(o.tag_size_m > 0) || o.tag_size_m > 1) fail("--tag-size", std::to_string(o.tag_size_m), "m is not in (0, 1]");
 }
 
@@ -113,9 +117,24 @@ std::int64_t SyntheticSequence::TimestampNs(std::size_t k) const {
 SyntheticSequence::Frame SyntheticSequence::Render(std::size_t k) {
   Frame frame;
   frame.t_ns = TimestampNs(k);
-  frame.X_BT = impl_->motion->Poses(static_cast<double>(k) / impl_->options.rate_hz);
-  for (std::size_t i = 0; i < 2; ++i) impl_->scene.targets[i] = {kTagIds[i], frame.X_BT[i]};
-  frame.view = impl_->renderer->Render(impl_->scene, (impl_->options.seed << 32) + k);
+  const double t_s = static_cast<double>(k) / impl_->options.rate_hz;
+  frame.X_BT = impl_->motion->Poses(t_s);
+  const std::uint64_t noise_seed = (impl_->options.seed << 32) + k;
+  if (impl_->options.exposure_s == 0) {
+    for (std::size_t i = 0; i < 2; ++i) impl_->scene.targets[i] = {kTagIds[i], frame.X_BT[i]};
+    frame.view = impl_->renderer->Render(impl_->scene, noise_seed);
+    return frame;
+  }
+  // Motion blur: scenes spread evenly over the exposure, centred on the frame time (the
+  // middle one is the frame's own, so the ground truth is at the frame time).
+  constexpr std::size_t kExposureSamples = 5;
+  std::vector<robot_sim::Scene> exposure(kExposureSamples, impl_->scene);
+  for (std::size_t j = 0; j < kExposureSamples; ++j) {
+    const double offset = (static_cast<double>(j) / (kExposureSamples - 1) - 0.5) * impl_->options.exposure_s;
+    const std::array<Eigen::Isometry3d, 2> X_BT = impl_->motion->Poses(t_s + offset);
+    for (std::size_t i = 0; i < 2; ++i) exposure[j].targets[i] = {kTagIds[i], X_BT[i]};
+  }
+  frame.view = impl_->renderer->Render(exposure, impl_->rig.X_BC0, noise_seed);
   return frame;
 }
 

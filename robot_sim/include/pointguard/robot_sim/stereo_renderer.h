@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -126,6 +127,11 @@ class StereoRenderer {
   StereoView Render(const Scene& scene, const Eigen::Isometry3d& X_BC0, std::uint64_t noise_seed);
   // The same with the rig's own X_BC0.
   StereoView Render(const Scene& scene, std::uint64_t noise_seed);
+  // Motion blur: the mean of the scenes sampled over one exposure (all with the same targets
+  // in the same order), with the ground truth of the middle one, exposure[size / 2].
+  // Throws std::invalid_argument for an empty exposure.
+  StereoView Render(std::span<const Scene> exposure, const Eigen::Isometry3d& X_BC0,
+                    std::uint64_t noise_seed);
 
   const calibration::StereoRig& rig() const;
   const RenderSettings& settings() const;

@@ -34,6 +34,7 @@ struct GenerateOptions {
   double noise_sigma = 0;                 // sensor noise [grey levels]; 0 = clean images
   double blur_sigma_px = 0;               // optical blur [px]; 0 = sharp
   double gain = 1;                        // brightness factor
+  double exposure_s = 0;                  // motion blur over this exposure [s]; 0 = none
   double tag_size_m = 0.08;               // outer black edge [m]
   std::filesystem::path background_photo; // wall texture; empty = opencv-doc's building.jpg
   std::filesystem::path robot_model;      // empty = robot_sim/models/humanoid.yaml
