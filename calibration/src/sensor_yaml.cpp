@@ -102,9 +102,10 @@ void WriteSensorYaml(const std::filesystem::path& path, const CameraSensor& sens
       << "T_BS:\n  cols: 4\n  rows: 4\n  data: [";
   for (int r = 0; r < 4; ++r) {
     for (int col = 0; col < 4; ++col) {
-      out << FormatDouble(T(r, col)) << (r == 3 && col == 3 ? "]\n" : ", ");
+      out << FormatDouble(T(r, col));
+      if (col < 3) out << ", ";
     }
-    if (r < 3) out << "\n         ";
+    out << (r < 3 ? ",\n         " : "]\n");
   }
   out << "\n# Camera specific definitions.\n"
       << "rate_hz: " << FormatDouble(sensor.rate_hz) << "\n"

@@ -3,3 +3,6 @@ file(GLOB POINTGUARD_CALIBRATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
 if(POINTGUARD_CALIBRATION_TESTS)
   pointguard_add_gtest(calibration_tests SOURCES ${POINTGUARD_CALIBRATION_TESTS} LIBS pointguard::app GTest::gmock)
 endif()
+
+# The calibrate command's help names its options (the behaviour is tested in calibrate_cli_test.cpp).
+pointguard_add_cli_test(calibrate_help COMMAND calibrate --help PASS_REGEX "--aprilgrid")
