@@ -19,3 +19,10 @@ pointguard_add_cli_test(replay_unknown_kind_fails COMMAND replay ${POINTGUARD_RE
 pointguard_add_cli_test(plot_fig7 COMMAND plot ${POINTGUARD_REPLAY_DATA}/run
   --out ${PROJECT_BINARY_DIR}/cli-plot/fig7.png PASS_REGEX "cli-plot/fig7.png")
 pointguard_add_cli_test(plot_missing_run_fails COMMAND plot ${PROJECT_BINARY_DIR}/no-such-run WILL_FAIL)
+# The deployment's nodes: a bounded control node on loopback, and a perception node that
+# refuses a dataset that is not there.
+pointguard_add_cli_test(dds_control_node_bounded COMMAND control-node --duration 0.5 --domain 230
+  --model ${PROJECT_SOURCE_DIR}/robot_sim/models/humanoid.yaml
+  PASS_REGEX "control-node: ticks=[1-9][0-9]* .*invalid_steps=0")
+pointguard_add_cli_test(dds_perception_node_needs_a_dataset COMMAND perception-node
+  --dataset ${PROJECT_BINARY_DIR}/no-such-dataset --domain 230 WILL_FAIL)

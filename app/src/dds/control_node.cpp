@@ -68,7 +68,6 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
   ControlNodeReport report;
   report.min_distance = std::numeric_limits<double>::infinity();
   std::array<HandInput, 2> hands;
-  const Eigen::Isometry3d X_BW = Eigen::Isometry3d::Identity();  // the heel stays at rest
   const auto max_age_ns = static_cast<std::int64_t>(options.gate.max_age * kNsPerS);
   const Eigen::VectorXd hold = Eigen::VectorXd::Zero(model.num_joints());
   JointStateSample joint_state;
@@ -123,6 +122,8 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
     }
     while (input.TryPopCommand(&command)) apply(command);
 
+    // Targets come in B; the controller wants W (B as of the last step; the heel stays at rest).
+    const Eigen::Isometry3d X_WB = controller.kinematics().X_BW().inverse();
     for (std::size_t h = 0; h < hands.size(); ++h) {
       HandInput& hand = hands[h];
       const bool fresh = hand.has_target && now_ns - hand.stamp_ns <= max_age_ns;
@@ -141,7 +142,7 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
       // Lost: the goal stays (hold_last). Manual targets win over perception.
       const bool has_goal = hand.has_manual || fresh;
       if (!has_goal) continue;
-      const Eigen::Vector3d p_WT = X_BW.inverse() * (hand.has_manual ? hand.p_BT_manual : hand.p_BT);
+      const Eigen::Vector3d p_WT = X_WB * (hand.has_manual ? hand.p_BT_manual : hand.p_BT);
       if (!hand.has_goal || p_WT != hand.goal) {
         controller.SetTarget(h == 0 ? control::Hand::kRight : control::Hand::kLeft, p_WT);
         hand.has_goal = true;
@@ -160,7 +161,7 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
     const std::int64_t stamp_ns = WallClockNs();
     FillJointState(sim.q(), sim.qdot(), stamp_ns, &joint_state);
     publisher.PushJointState(joint_state);
-    FillCollisionStatus(result, X_BW, stamp_ns, &collision);
+    FillCollisionStatus(result, controller.kinematics().X_BW(), stamp_ns, &collision);
     publisher.PushCollisionStatus(collision);
     ++report.ticks;
     deadline += period;
