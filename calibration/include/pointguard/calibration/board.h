@@ -84,7 +84,7 @@ struct BoardObservation {
 class AprilTagDetector;
 
 // Finds the board in grey images. Owns an AprilTag detector for AprilTag boards, so one
-// BoardDetector per thread.
+// BoardDetector per thread. Keeps a reference to the board, which must outlive it.
 class BoardDetector {
  public:
   explicit BoardDetector(const CalibrationBoard& board);
