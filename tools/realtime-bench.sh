@@ -1,14 +1,24 @@
 #!/usr/bin/env bash
-# The runtime's real-time loop benchmark with the conditions it ran under.
-#   tools/realtime-bench.sh [BUILD_DIR] [SECONDS]     (defaults: build, 10)
-# Prints the machine (kernel, CPUs, load) and then bench_runtime's lateness table:
-# 200 Hz on absolute deadlines, SCHED_OTHER beside SCHED_FIFO + mlockall.
+# A 60 s --realtime vision-in-the-loop run on this machine: the 200 Hz control thread's
+# deadline-miss fraction and wake-up lateness (the issue's acceptance: misses <= 0.5 %).
+# Usage: tools/realtime-bench.sh [BUILD_DIR] [SECONDS]
 set -euo pipefail
-build=${1:-build}
-seconds=${2:-10}
-bench="$build/bin/bench/bench_runtime"
-[ -x "$bench" ] || { echo "no $bench: build the bench_runtime target first" >&2; exit 1; }
-echo "kernel: $(uname -r) ($(uname -v | grep -o 'PREEMPT[_A-Z]*' || echo 'no PREEMPT flag'))"
-echo "cpus: $(nproc); load average: $(cut -d' ' -f1-3 /proc/loadavg)"
-POINTGUARD_BENCH_LOOP_SECONDS=$seconds "$bench" --benchmark_filter='BM_LoopLateness200Hz' \
-  --benchmark_counters_tabular=true
+src="$(cd "$(dirname "$0")/.." && pwd)"
+build="$(cd "${1:-$src/build}" && pwd)"
+seconds="${2:-60}"
+out="$(mktemp -d /tmp/pointguard-realtime-bench.XXXXXX)"
+"$build/bin/pointguard" run --sim arc --realtime --duration "$seconds" --no-video --no-plots --out "$out" > "$out/console.txt"
+python3 - "$out/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+loop, late = s["loop"], s["lateness_us"]
+releases = loop["ticks"] + loop["skipped_periods"]
+print(f"realtime bench: {s['run_s']:.1f} s, {releases} releases, {loop['deadline_misses']} deadline misses "
+      f"({100 * loop['miss_fraction']:.3f} %), wake-up lateness median {late['median']:.1f} us, "
+      f"p99 {late['p99']:.1f} us, max {late['max']:.1f} us")
+print(f"  step time median {s['step_time_us']['median']:.1f} us, p99 {s['step_time_us']['p99']:.1f} us; "
+      f"perception frames {s['frames']}; {s['realtime']['sched_fifo']['detail'] or 'SCHED_FIFO granted'}; "
+      f"mlockall {s['realtime']['mlockall']['detail'] or 'granted'}")
+sys.exit(0 if loop["miss_fraction"] <= 0.005 else 1)
+PY
+echo "  outputs: $out"

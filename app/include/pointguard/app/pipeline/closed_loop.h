@@ -1,0 +1,109 @@
+#pragma once
+// The control half of a run: perception results handed to the controller, the 200 Hz
+// controller step and the simulated robot, with the metrics the summary reports.
+//
+// One ClosedLoop serves lockstep runs (called from the scheduler's events) and the real-time
+// control thread (called from the periodic loop): Deliver() and Tick() allocate nothing and
+// never throw, so the same code runs in both.
+//
+// Hand-off: a perception result carries each hand's track (the tracker's filter state) in
+// its tracking frame F, and X_WF. On delivery the track is predicted to the delivery time
+// (latency compensation) and becomes that hand's goal; the controller's target trajectory
+// turns the 10 Hz goals into a smooth pursuit. A lost target follows the tracker's lost
+// policy: hold_last keeps the last goal, return_to_rest sends the hand back to its rest
+// posture. A hand never seen keeps the initial posture. With no goal the gaze aims at the
+// goals' midpoint (the controller's default), so the head follows the targets.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "pointguard/app/record/log_row.h"
+#include "pointguard/app/runtime/latency_stats.h"
+#include "pointguard/control/controller.h"
+#include "pointguard/perception/tracker.h"
+#include "pointguard/robot_sim/kinematic_sim.h"
+#include "pointguard/robot_sim/walking.h"
+
+namespace pointguard::app {
+
+// One perception result as the control thread receives it: plain data, fixed size.
+// Invariant: has_track[h] => tracks[h].hand is hand h; X_WF is the tracking frame in W.
+struct TargetHandoff {
+  std::int64_t capture_ns = 0;  // [ns] the frame's capture time
+  std::int64_t frame_index = 0;
+  std::array<bool, control::kNumHands> has_track{};
+  std::array<perception::TargetTrack, control::kNumHands> tracks{};  // right, left
+  Eigen::Isometry3d X_WF = Eigen::Isometry3d::Identity();
+};
+
+// What the closed loop measured. Invariant: ticks == number of Tick() calls.
+struct ClosedLoopMetrics {
+  std::int64_t ticks = 0;
+  std::int64_t handoffs = 0;
+  double min_distance_m = 0;        // +inf until a pair is evaluated
+  std::int64_t penetrations = 0;    // ticks with d < 0
+  std::int64_t invalid_steps = 0;   // Step() statuses other than ok
+  std::int64_t joint_limit_violations = 0;  // simulator position + velocity clamps
+  std::int64_t occlusion_state_changes = 0; // gaze capsules switching on or off
+  std::int64_t lost_ticks = 0;      // ticks during which some hand's target was lost
+  std::array<double, control::kNumHands> error_sum_m{};  // sum over ticks with a goal of |hand - goal|
+  std::array<std::int64_t, control::kNumHands> error_ticks{};
+  std::array<double, control::kNumHands> true_error_sum_m{};  // |hand - true target|, when known
+  std::array<std::int64_t, control::kNumHands> true_error_ticks{};
+  LatencyStats step_time;           // wall time of Controller::Step [ns] (never in the log)
+};
+
+class ClosedLoop {
+ public:
+  // Starts at `q0`; `walk` makes the heel walk (paper exp. 4). Throws on a bad config.
+  ClosedLoop(const control::RobotModel& model, const control::ControllerConfig& config,
+             const perception::TrackerSettings& tracking, const Eigen::VectorXd& q0,
+             bool gaze_capsules, const std::optional<robot_sim::WalkCommand>& walk);
+
+  // Hands one perception result to the controller at now_ns. Never throws or allocates.
+  void Deliver(const TargetHandoff& handoff, std::int64_t now_ns);
+  // One control period at t_ns (t_ns - start is the walking clock): walking, Step, integrate.
+  void Tick(std::int64_t tick, std::int64_t t_ns, std::int64_t start_ns);
+  // The true targets in W at this tick, when the run knows them (sim, datasets with truth):
+  // recorded in the log and in the hand-target error against the truth.
+  void SetTruth(const std::array<std::optional<Eigen::Vector3d>, control::kNumHands>& p_W_true);
+
+  // The log.csv columns, and one row of the last tick.
+  std::vector<std::string> LogColumns(bool with_truth) const;
+  void FillRow(LogRow& row, bool with_truth) const;
+
+  const control::Controller& controller() const { return controller_; }
+  control::Controller& controller() { return controller_; }
+  const robot_sim::KinematicSim& sim() const { return sim_; }
+  const Eigen::VectorXd& q_stepped() const { return q_stepped_; }  // q of the last Step
+  const ClosedLoopMetrics& metrics() const { return metrics_; }
+  std::int64_t tick() const { return tick_; }
+  std::int64_t t_ns() const { return t_ns_; }
+  // The track state of each hand at the last delivery (kLost before the first).
+  const std::array<perception::TrackState, control::kNumHands>& track_state() const { return track_state_; }
+
+ private:
+  void UpdateStaleness(std::int64_t t_ns);
+  void ApplyLostPolicy(std::size_t hand);
+
+  const control::RobotModel& model_;
+  control::Controller controller_;
+  perception::TrackerSettings tracking_;
+  robot_sim::KinematicSim sim_;
+  std::optional<robot_sim::WalkingPattern> walking_;
+  std::array<Eigen::Vector3d, control::kNumHands> p_W_rest_hand_;  // return_to_rest goals
+  Eigen::VectorXd q_stepped_;
+  std::array<perception::TrackState, control::kNumHands> track_state_{};
+  std::array<std::optional<Eigen::Vector3d>, control::kNumHands> p_W_true_{};
+  std::array<bool, control::kNumHands> gaze_on_{};
+  TargetHandoff last_;  // the latest hand-off, aged at every tick
+  bool has_last_ = false;
+  std::int64_t tick_ = -1;
+  std::int64_t t_ns_ = 0;
+  ClosedLoopMetrics metrics_;
+};
+
+}  // namespace pointguard::app

@@ -1,0 +1,189 @@
+#include "pointguard/app/pipeline/closed_loop.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "pointguard/control/kinematics.h"
+
+namespace pointguard::app {
+namespace {
+
+using control::Hand;
+using control::kNumHands;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+const char* ShortState(perception::TrackState state) {
+  switch (state) {
+    case perception::TrackState::kTracking: return "tracking";
+    case perception::TrackState::kCoasting: return "coasting";
+    case perception::TrackState::kLost: return "lost";
+  }
+  return "lost";
+}
+
+}  // namespace
+
+ClosedLoop::ClosedLoop(const control::RobotModel& model, const control::ControllerConfig& config,
+                       const perception::TrackerSettings& tracking, const Eigen::VectorXd& q0,
+                       bool gaze_capsules, const std::optional<robot_sim::WalkCommand>& walk)
+    : model_(model), controller_(model, config), tracking_(tracking), sim_(model, config.dt) {
+  sim_.Reset(q0);
+  q_stepped_ = sim_.q();
+  controller_.SetGazeCapsulesEnabled(gaze_capsules);
+  if (walk) walking_.emplace(model, *walk);
+  control::KinematicsWorkspace ws(model);
+  control::ForwardKinematics(model, model.rest_configuration(), ws);
+  const control::BodyPoint& right = model.points()[static_cast<std::size_t>(model.PointIndex(config.right_tip))];
+  const control::BodyPoint& left = model.points()[static_cast<std::size_t>(model.PointIndex(config.left_tip))];
+  p_W_rest_hand_ = {ws.PointInWorld(right), ws.PointInWorld(left)};
+  track_state_.fill(perception::TrackState::kLost);
+  metrics_.min_distance_m = kInf;
+}
+
+void ClosedLoop::Deliver(const TargetHandoff& handoff, std::int64_t now_ns) {
+  ++metrics_.handoffs;
+  last_ = handoff;
+  has_last_ = true;
+  for (std::size_t h = 0; h < kNumHands; ++h) {
+    if (!handoff.has_track[h]) continue;
+    const perception::TrackedTarget target = perception::PredictTrack(handoff.tracks[h], tracking_, now_ns);
+    track_state_[h] = target.state;
+    if (target.state != perception::TrackState::kLost) {
+      controller_.SetTarget(control::kHands[h], handoff.X_WF * target.p_BT);
+    } else {
+      ApplyLostPolicy(h);
+    }
+  }
+}
+
+void ClosedLoop::UpdateStaleness(std::int64_t t_ns) {
+  // Between hand-offs (and through a perception stall) a target ages at every tick: once it
+  // is older than lost_after_s it is lost, exactly as if perception had reported it lost.
+  if (!has_last_) return;
+  for (std::size_t h = 0; h < kNumHands; ++h) {
+    if (!last_.has_track[h]) continue;
+    const perception::TrackState state = perception::PredictTrack(last_.tracks[h], tracking_, t_ns).state;
+    if (state == perception::TrackState::kLost && track_state_[h] != perception::TrackState::kLost) ApplyLostPolicy(h);
+    track_state_[h] = state;
+  }
+}
+
+void ClosedLoop::ApplyLostPolicy(std::size_t h) {
+  // kHoldLast: the last goal stays; a target never seen leaves the initial posture.
+  if (tracking_.lost_policy == perception::LostTargetPolicy::kReturnToRest && last_.tracks[h].initialized) {
+    controller_.SetTarget(control::kHands[h], p_W_rest_hand_[h]);
+  }
+}
+
+void ClosedLoop::SetTruth(const std::array<std::optional<Eigen::Vector3d>, kNumHands>& p_W_true) {
+  p_W_true_ = p_W_true;
+}
+
+void ClosedLoop::Tick(std::int64_t tick, std::int64_t t_ns, std::int64_t start_ns) {
+  tick_ = tick;
+  t_ns_ = t_ns;
+  UpdateStaleness(t_ns);
+  q_stepped_ = sim_.q();
+  if (walking_) {
+    const double t = static_cast<double>(t_ns - start_ns) * 1e-9;
+    walking_->Apply(walking_->Evaluate(t), q_stepped_, controller_.world());
+    for (const int j : walking_->heel_joints()) sim_.SetJoint(j, q_stepped_[j]);
+    q_stepped_ = sim_.q();
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const control::StepResult& r = controller_.Step(q_stepped_);
+  metrics_.step_time.Add(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start).count());
+  const robot_sim::SimCounters before = sim_.counters();
+  sim_.Integrate(r.qdot);
+  const robot_sim::SimCounters& after = sim_.counters();
+  metrics_.joint_limit_violations += (after.position_clamps - before.position_clamps) +
+                                     (after.velocity_clamps - before.velocity_clamps);
+
+  ++metrics_.ticks;
+  if (r.num_evaluated > 0) {
+    metrics_.min_distance_m = std::min(metrics_.min_distance_m, r.d);
+    if (r.d < 0.0) ++metrics_.penetrations;
+  }
+  if (r.status != control::StepStatus::kOk) ++metrics_.invalid_steps;
+  bool lost = false;
+  for (std::size_t h = 0; h < kNumHands; ++h) {
+    if (r.gaze_capsule_on[h] != gaze_on_[h] && metrics_.ticks > 1) ++metrics_.occlusion_state_changes;
+    gaze_on_[h] = r.gaze_capsule_on[h];
+    lost = lost || (controller_.has_target(control::kHands[h]) && track_state_[h] == perception::TrackState::kLost);
+    if (controller_.has_target(control::kHands[h])) {
+      metrics_.error_sum_m[h] += r.error_m[h];
+      ++metrics_.error_ticks[h];
+    }
+    if (p_W_true_[h]) {
+      metrics_.true_error_sum_m[h] += (r.p_W_hand[h] - *p_W_true_[h]).norm();
+      ++metrics_.true_error_ticks[h];
+    }
+  }
+  if (lost) ++metrics_.lost_ticks;
+}
+
+std::vector<std::string> ClosedLoop::LogColumns(bool with_truth) const {
+  std::vector<std::string> columns = {"t_ns", "tick", "d_m", "force_n", "f_d", "zone", "closest_a", "closest_b",
+                                      "err_right_m", "err_left_m"};
+  std::vector<const char*> points = {"hand", "target", "reference"};
+  if (with_truth) points.push_back("true");
+  for (const char* what : points) {
+    for (const char* hand : {"right", "left"}) {
+      for (const char* axis : {"x", "y", "z"}) columns.push_back(std::string(what) + "_" + hand + "_" + axis);
+    }
+  }
+  for (const char* c : {"track_right", "track_left", "yellow_pairs", "avoid_rows", "filter_active",
+                        "filter_correction", "gaze_right_on", "gaze_left_on", "gaze_error_rad", "status"}) {
+    columns.emplace_back(c);
+  }
+  for (const control::Joint& joint : model_.joints()) columns.push_back("q_" + joint.name);
+  for (const control::Joint& joint : model_.joints()) columns.push_back("qdot_" + joint.name);
+  return columns;
+}
+
+void ClosedLoop::FillRow(LogRow& row, bool with_truth) const {
+  const control::StepResult& r = controller_.result();
+  std::size_t c = 0;
+  row.Set(c++, t_ns_);
+  row.Set(c++, tick_);
+  if (std::isfinite(r.d)) row.Set(c, r.d);  // nothing evaluated: an empty cell
+  ++c;
+  row.Set(c++, r.force);
+  row.Set(c++, r.f);
+  row.Set(c++, control::ZoneName(r.zone));
+  row.Set(c++, r.closest_a);
+  row.Set(c++, r.closest_b);
+  for (std::size_t h = 0; h < kNumHands; ++h) {
+    if (controller_.has_target(control::kHands[h])) row.Set(c, r.error_m[h]);
+    ++c;
+  }
+  for (const auto* points : {&r.p_W_hand, &r.p_W_target, &r.p_W_reference}) {
+    for (std::size_t h = 0; h < kNumHands; ++h) {
+      for (int k = 0; k < 3; ++k) row.Set(c++, (*points)[h][k]);
+    }
+  }
+  if (with_truth) {
+    for (std::size_t h = 0; h < kNumHands; ++h) {
+      for (int k = 0; k < 3; ++k) {
+        if (p_W_true_[h]) row.Set(c, (*p_W_true_[h])[k]);
+        ++c;
+      }
+    }
+  }
+  for (std::size_t h = 0; h < kNumHands; ++h) row.Set(c++, ShortState(track_state_[h]));
+  row.Set(c++, static_cast<std::int64_t>(r.yellow_pairs.size()));
+  row.Set(c++, r.num_avoid_rows);
+  row.Set(c++, r.filter.active ? 1 : 0);
+  row.Set(c++, r.filter.correction);
+  row.Set(c++, r.gaze_capsule_on[0] ? 1 : 0);
+  row.Set(c++, r.gaze_capsule_on[1] ? 1 : 0);
+  row.Set(c++, r.gaze_error_rad);
+  row.Set(c++, control::StepStatusName(r.status));
+  for (Eigen::Index j = 0; j < q_stepped_.size(); ++j) row.Set(c++, q_stepped_[j]);
+  for (Eigen::Index j = 0; j < r.qdot.size(); ++j) row.Set(c++, r.qdot[j]);
+}
+
+}  // namespace pointguard::app

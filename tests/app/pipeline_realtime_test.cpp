@@ -1,0 +1,93 @@
+// `pointguard run --realtime`: the threaded pipeline, a SIGINT mid-run, and the replay of a
+// real-time run from its recorded target stream.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <opencv2/videoio.hpp>
+
+#include "pointguard/app/pipeline/run_pipeline.h"
+#include "pointguard/app/record/csv_reader.h"
+#include "pointguard/app/record/replay.h"
+#include "pointguard/app/record/summary.h"
+#include "runtime_scratch_dir.h"
+
+namespace pointguard::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+const bool kRunReplay = RegisterRunReplay();
+
+TEST(PipelineRealtime, SimRunsAt200HzAndReplaysBitForBitFromItsInputs) {
+  ASSERT_TRUE(kRunReplay);
+  testing::ScratchDir dir;
+  RunOptions o;
+  o.source = SourceKind::kSim;
+  o.input = "static";
+  o.out = dir.File("run");
+  o.realtime = true;
+  o.duration_s = 2.0;
+  o.no_dds = true;
+  o.video = false;
+  o.plots = false;
+  std::ostringstream console;
+  const nlohmann::json s = RunPipeline(o, console);
+  EXPECT_EQ(s["loop"]["ticks"].get<std::int64_t>() + s["loop"]["skipped_periods"].get<std::int64_t>(), 400)
+      << "2 s of 5 ms releases";
+  EXPECT_TRUE(s["lateness_us"].contains("p99"));
+  EXPECT_TRUE(s["realtime"].contains("sched_fifo"));
+  EXPECT_GT(s["handoffs"].get<int>(), 0) << "perception results reached the control thread";
+  std::ostringstream report;
+  const int code = RunReplay({.run_dir = o.out, .check = true, .against = "", .out_dir = dir.File("replay")}, report);
+  EXPECT_EQ(code, 0) << report.str();
+}
+
+// The CLI as a child process, stopped by SIGINT after a second of real time.
+TEST(PipelineRealtime, SigintMidRunLeavesValidOutputs) {
+  testing::ScratchDir dir;
+  const std::string binary = std::string(POINTGUARD_BINARY_DIR) + "/bin/pointguard";
+  ASSERT_TRUE(fs::exists(binary)) << binary;
+  const std::string out = dir.File("run");
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    dup2(devnull, STDOUT_FILENO);
+    execl(binary.c_str(), binary.c_str(), "run", "--sim", "static", "--realtime", "--no-dds", "--duration", "60",
+          "--no-plots", "--out", out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait until the run is under way (its log has rows), then interrupt it.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (std::chrono::steady_clock::now() < deadline &&
+         !(fs::exists(out + "/log.csv") && fs::file_size(out + "/log.csv") > 50'000)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  kill(child, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status)) << "the run must stop cleanly, not die of the signal";
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const nlohmann::json s = ReadJsonFile(out + "/summary.json");
+  EXPECT_TRUE(s["stopped_by_signal"].get<bool>());
+  const LogTable log = ReadCsvLog(out + "/log.csv");
+  EXPECT_EQ(static_cast<std::int64_t>(log.rows()), s["ticks"].get<std::int64_t>()) << "every tick is in the log";
+  const LogTable targets = ReadCsvLog(out + "/targets.csv");
+  EXPECT_GT(targets.rows(), 0u);
+  cv::VideoCapture video(out + "/stereo.mp4");
+  EXPECT_TRUE(video.isOpened()) << "the video is finalised on SIGINT";
+}
+
+}  // namespace
+}  // namespace pointguard::app

@@ -1,0 +1,266 @@
+// `pointguard run` end to end, in lockstep: determinism, the outputs and their contents,
+// datasets and recorded camera inputs, bad inputs and a perception stall.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "pointguard/app/generate/dataset_generator.h"
+#include "pointguard/app/pipeline/run_pipeline.h"
+#include "pointguard/app/record/csv_reader.h"
+#include "pointguard/app/record/log_compare.h"
+#include "pointguard/app/record/summary.h"
+#include "runtime_scratch_dir.h"
+
+namespace pointguard::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+RunOptions SimRun(const std::string& out, double duration_s) {
+  RunOptions o;
+  o.source = SourceKind::kSim;
+  o.input = "arc";
+  o.out = out;
+  o.duration_s = duration_s;
+  o.no_dds = true;
+  o.video = false;
+  o.plots = false;
+  return o;
+}
+
+// A small generated dataset (the generator is deterministic), shared by the tests below.
+const fs::path& SmallDataset() {
+  static const fs::path dir = [] {
+    const fs::path path = fs::path(POINTGUARD_BINARY_DIR) / "test-scratch" / "pipeline-dataset-static-3s";
+    if (!fs::exists(path / "mav0" / "cam1" / "data.csv")) {
+      GenerateOptions g;
+      g.scenario = "static";
+      g.out = path;
+      g.duration_s = 3.0;
+      GenerateDataset(g);
+    }
+    return path;
+  }();
+  return dir;
+}
+
+TEST(PipelineRun, SimLockstepIsBitIdenticalAndWritesEveryOutput) {
+  testing::ScratchDir dir;
+  std::ostringstream console;
+  RunOptions a = SimRun(dir.File("a"), 1.5);
+  a.video = true;
+  a.plots = true;
+  const nlohmann::json summary = RunPipeline(a, console);
+  RunPipeline(SimRun(dir.File("b"), 1.5), console);
+  EXPECT_EQ(ReadFile(dir.File("a/log.csv")), ReadFile(dir.File("b/log.csv"))) << "lockstep logs must be identical";
+  EXPECT_EQ(ReadFile(dir.File("a/targets.csv")), ReadFile(dir.File("b/targets.csv")));
+  for (const char* file : {"log.csv", "targets.csv", "inputs.csv", "summary.json", "fig7.png", "targets.png",
+                           "hand_error.png", "stereo.mp4"}) {
+    EXPECT_TRUE(fs::exists(dir.path() / "a" / file)) << file << " is missing";
+  }
+  EXPECT_EQ(summary["ticks"], 300);
+  EXPECT_EQ(summary["frames"], 15);
+  EXPECT_EQ(summary["penetrations"], 0);
+  for (const char* key : {"detection_rate", "tracking_rmse_m", "min_distance_m", "step_time_us", "deadline_misses",
+                          "occlusion_state_changes", "target_visible_fraction"}) {
+    EXPECT_TRUE(summary.contains(key)) << key;
+  }
+  const LogTable log = ReadCsvLog(dir.File("a/log.csv"));
+  EXPECT_EQ(log.rows(), 300u);
+  for (const char* column : {"t_ns", "tick", "d_m", "force_n", "f_d", "zone", "closest_a", "closest_b", "err_right_m",
+                             "err_left_m", "true_right_x", "target_left_z"}) {
+    EXPECT_TRUE(log.HasColumn(column)) << column;
+  }
+  cv::VideoCapture video(dir.File("a/stereo.mp4"));
+  ASSERT_TRUE(video.isOpened()) << "stereo.mp4 must be a finalised, playable file";
+  cv::Mat image;
+  EXPECT_TRUE(video.read(image));
+  EXPECT_EQ(image.cols, 1280);
+}
+
+TEST(PipelineRun, SimTracksTheTargetsAndTheHeadFollowsThem) {
+  testing::ScratchDir dir;
+  std::ostringstream console;
+  const nlohmann::json s = RunPipeline(SimRun(dir.File("run"), 3.0), console);
+  // Perception issue's bounds: the 10 Hz tracker within a few centimetres of the truth.
+  for (const char* hand : {"right", "left"}) {
+    ASSERT_TRUE(s["tracking_rmse_m"][hand].is_number()) << hand << " never tracked";
+    EXPECT_LT(s["tracking_rmse_m"][hand].get<double>(), 0.03) << hand;
+    EXPECT_GT(s["detection_rate"][hand].get<double>(), 0.8) << hand;
+  }
+  const LogTable log = ReadCsvLog(dir.File("run/log.csv"));
+  const std::vector<double> gaze = log.Doubles("gaze_error_rad");
+  EXPECT_LT(gaze.back(), 0.15) << "the gaze task aims the head at the targets' midpoint";
+}
+
+TEST(PipelineRun, DatasetRunIsDeterministicAndMatchesTheGroundTruth) {
+  testing::ScratchDir dir;
+  std::ostringstream console;
+  RunOptions o;
+  o.source = SourceKind::kDataset;
+  o.input = SmallDataset().string();
+  o.no_dds = true;
+  o.video = false;
+  o.plots = false;
+  o.out = dir.File("a");
+  const nlohmann::json s = RunPipeline(o, console);
+  o.out = dir.File("b");
+  RunPipeline(o, console);
+  EXPECT_EQ(ReadFile(dir.File("a/log.csv")), ReadFile(dir.File("b/log.csv")));
+  EXPECT_EQ(s["frames"], 30);
+  EXPECT_EQ(s["penetrations"], 0);
+  for (const char* hand : {"right", "left"}) EXPECT_LT(s["tracking_rmse_m"][hand].get<double>(), 0.02) << hand;
+}
+
+TEST(PipelineRun, CameraReadsAnImageSequenceAndAVideoFile) {
+  testing::ScratchDir dir;
+  const fs::path mav0 = SmallDataset() / "mav0";
+  const LogTable index = ReadCsvLog((mav0 / "cam0" / "data.csv").string());
+  cv::VideoWriter left_video(dir.File("left.avi"), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, cv::Size(640, 480), false);
+  cv::VideoWriter right_video(dir.File("right.avi"), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, cv::Size(640, 480), false);
+  ASSERT_TRUE(left_video.isOpened() && right_video.isOpened());
+  for (std::size_t i = 0; i < index.rows(); ++i) {
+    const std::string name = index.Cell(i, 1);
+    const cv::Mat left = cv::imread((mav0 / "cam0" / "data" / name).string(), cv::IMREAD_GRAYSCALE);
+    const cv::Mat right = cv::imread((mav0 / "cam1" / "data" / name).string(), cv::IMREAD_GRAYSCALE);
+    char file[64];
+    std::snprintf(file, sizeof file, "left_%04zu.png", i);
+    cv::imwrite(dir.File(file), left);
+    std::snprintf(file, sizeof file, "right_%04zu.png", i);
+    cv::imwrite(dir.File(file), right);
+    left_video.write(left);
+    right_video.write(right);
+  }
+  left_video.release();
+  right_video.release();
+  for (const std::string& spec : {dir.File("left_%04d.png") + "," + dir.File("right_%04d.png"),
+                                  dir.File("left.avi") + "," + dir.File("right.avi")}) {
+    RunOptions o;
+    o.source = SourceKind::kCamera;
+    o.input = spec;
+    o.calibration = mav0.string();
+    o.no_dds = true;
+    o.video = false;
+    o.plots = false;
+    o.out = dir.File("camera");
+    std::ostringstream console;
+    const nlohmann::json s = RunPipeline(o, console);
+    EXPECT_TRUE(s["run"]["realtime"].get<bool>()) << "cameras always run in real time";
+    EXPECT_GE(s["frames"].get<int>(), 25) << spec;
+    EXPECT_GT(s["detection_rate"]["right"].get<double>(), 0.8) << spec;
+    EXPECT_EQ(s["penetrations"], 0);
+  }
+}
+
+TEST(PipelineRun, MissingDatasetIsNamed) {
+  testing::ScratchDir dir;
+  RunOptions o;
+  o.source = SourceKind::kDataset;
+  o.input = dir.File("no-such-dataset");
+  o.out = dir.File("out");
+  std::ostringstream console;
+  try {
+    RunPipeline(o, console);
+    FAIL() << "expected an error for a missing dataset";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "--dataset: '" + o.input + "' is not a directory");
+  }
+}
+
+TEST(PipelineRun, CameraThatCannotOpenIsNamed) {
+  testing::ScratchDir dir;
+  RunOptions o;
+  o.source = SourceKind::kCamera;
+  o.input = dir.File("absent_left.avi") + "," + dir.File("absent_right.avi");
+  o.calibration = (SmallDataset() / "mav0").string();
+  o.out = dir.File("out");
+  o.no_dds = true;
+  std::ostringstream console;
+  try {
+    RunPipeline(o, console);
+    FAIL() << "expected an error for a camera that cannot open";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("absent_left.avi"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PipelineRun, BadConfigFieldStopsTheRunBeforeItStarts) {
+  testing::ScratchDir dir;
+  std::ofstream(dir.File("bad.yaml")) << "controller:\n  task_gain: fast\n";
+  RunOptions o = SimRun(dir.File("out"), 1.0);
+  o.config_file = dir.File("bad.yaml");
+  std::ostringstream console;
+  try {
+    RunPipeline(o, console);
+    FAIL() << "expected a config error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), dir.File("bad.yaml") + ": controller.task_gain: 'fast' is not a number");
+  }
+  EXPECT_FALSE(fs::exists(dir.File("out/log.csv"))) << "nothing runs on a bad config";
+}
+
+// Perception stalls for 1.5 s mid-run (the dataset has no frames then): the controller keeps
+// its 5 ms ticks, the targets go lost after lost_after_s and the hands hold their last goals.
+TEST(PipelineRun, PerceptionStallKeepsTheControlRateAndHoldsTheLostTargets) {
+  testing::ScratchDir dir;
+  const fs::path copy = dir.path() / "gap";
+  fs::copy(SmallDataset(), copy, fs::copy_options::recursive);
+  const std::int64_t t0 = ReadCsvLog((copy / "mav0/cam0/data.csv").string()).Int64s("#timestamp [ns]").front();
+  for (const char* cam : {"cam0", "cam1"}) {
+    const fs::path csv = copy / "mav0" / cam / "data.csv";
+    std::istringstream in(ReadFile(csv));
+    std::ofstream out(csv);
+    for (std::string line; std::getline(in, line);) {
+      if (line[0] != '#') {
+        const std::int64_t t = std::stoll(line.substr(0, line.find(',')));
+        if (t - t0 >= 1'000'000'000 && t - t0 < 2'500'000'000) continue;  // the stall
+      }
+      out << line << '\n';
+    }
+  }
+  RunOptions o;
+  o.source = SourceKind::kDataset;
+  o.input = copy.string();
+  o.out = dir.File("out");
+  o.no_dds = true;
+  o.video = false;
+  o.plots = false;
+  std::ostringstream console;
+  const nlohmann::json s = RunPipeline(o, console);
+  EXPECT_EQ(s["frames"], 15);
+  const LogTable log = ReadCsvLog(dir.File("out/log.csv"));
+  const std::vector<std::int64_t> t = log.Int64s("t_ns");
+  ASSERT_EQ(t.size(), 600u) << "one row per 5 ms tick through the stall";
+  for (std::size_t i = 1; i < t.size(); ++i) ASSERT_EQ(t[i] - t[i - 1], 5'000'000) << "tick " << i;
+  const std::vector<std::string> state = log.Texts("track_right");
+  const std::vector<double> goal = log.Doubles("target_right_x");
+  std::size_t lost = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (state[i] != "lost") continue;
+    ++lost;
+    EXPECT_EQ(goal[i], goal[i - 1]) << "a lost target holds its last goal (tick " << i << ")";
+  }
+  EXPECT_GT(lost, 100u) << "1.5 s without frames must lose the target";
+  EXPECT_EQ(state.back(), "tracking") << "the target is found again after the stall";
+  EXPECT_EQ(s["penetrations"], 0);
+  EXPECT_EQ(s["invalid_steps"], 0);
+}
+
+}  // namespace
+}  // namespace pointguard::app
