@@ -23,6 +23,7 @@ GenerateOptions Options(const std::string& scenario, double noise) {
   options.scenario = scenario;
   options.duration_s = 10;
   options.noise_sigma = noise;
+  options.robot_model = std::filesystem::path(POINTGUARD_SOURCE_DIR) / "robot_sim" / "models" / "humanoid.yaml";
   return options;
 }
 

@@ -31,6 +31,7 @@ app::GenerateOptions SmallRun(const std::string& scenario, const fs::path& out) 
   options.rate_hz = 10;
   options.noise_sigma = 2.0;  // noise exercises the per-frame seeds too
   options.seed = 5;
+  options.robot_model = fs::path(POINTGUARD_SOURCE_DIR) / "robot_sim" / "models" / "humanoid.yaml";
   return options;
 }
 

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "pointguard/robot_sim/head_rig.h"
 #include "pointguard/robot_sim/robot_model_file.h"
@@ -13,8 +14,14 @@ namespace {
 
 using Eigen::Vector3d;
 
+// The repository's model, found from the compile-time source path (ctest's environment
+// need not carry POINTGUARD_SOURCE_DIR).
+std::filesystem::path ModelPath() {
+  return std::filesystem::path(POINTGUARD_SOURCE_DIR) / "robot_sim" / "models" / "humanoid.yaml";
+}
+
 struct Robot {
-  control::RobotModel model = LoadRobotModel(DefaultRobotModelPath());
+  control::RobotModel model = LoadRobotModel(ModelPath());
   control::KinematicsWorkspace ws{model};
 
   template <std::size_t N>
