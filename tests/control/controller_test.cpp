@@ -1,0 +1,282 @@
+// Tests of the collision-avoiding whole-body controller (control/controller.h) and its parts:
+// blending, pseudo-inverses, target trajectories, the safety filter; and the proof that a
+// Step allocates nothing.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <new>
+#include <random>
+
+#include "pointguard/control/blending.h"
+#include "pointguard/control/controller.h"
+#include "pointguard/control/pseudo_inverse.h"
+#include "pointguard/control/safety_filter.h"
+#include "pointguard/control/target_trajectory.h"
+#include "pointguard/robot_sim/robot_model_file.h"
+
+// Counts every heap allocation of this test binary (the replaceable global operator new), so
+// that a test can prove a code path allocates nothing, independently of Eigen's own guard.
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace pointguard::control {
+namespace {
+
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+const RobotModel& Humanoid() {
+  static const RobotModel model =
+      robot_sim::LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
+  return model;
+}
+
+// Integrates the controller for `seconds`, enforcing nothing: the controller must do it.
+VectorXd RunFor(Controller& controller, VectorXd q, double seconds) {
+  const int ticks = static_cast<int>(std::lround(seconds / controller.config().dt));
+  for (int i = 0; i < ticks; ++i) q += controller.config().dt * controller.Step(q).qdot;
+  return q;
+}
+
+TEST(Blending, CoefficientIsClampedAndContinuous) {
+  EXPECT_EQ(BlendingCoefficient(0.05, 0.04, 0.01), 0.0);
+  EXPECT_EQ(BlendingCoefficient(0.04, 0.04, 0.01), 0.0);
+  EXPECT_NEAR(BlendingCoefficient(0.025, 0.04, 0.01), 0.5, 1e-12);
+  EXPECT_EQ(BlendingCoefficient(0.01, 0.04, 0.01), 1.0);
+  EXPECT_EQ(BlendingCoefficient(-0.5, 0.04, 0.01), 1.0) << "f must stay 1 below d_b, not grow past it";
+  EXPECT_EQ(BlendingCoefficient(std::numeric_limits<double>::infinity(), 0.04, 0.01), 0.0);
+  EXPECT_EQ(ZoneOf(0.05, 0.04, 0.01), Zone::kGreen);
+  EXPECT_EQ(ZoneOf(0.02, 0.04, 0.01), Zone::kYellow);
+  EXPECT_EQ(ZoneOf(0.005, 0.04, 0.01), Zone::kOrange);
+  EXPECT_EQ(VirtualForce(0.05, 0.04, 10.0), 0.0);
+  EXPECT_NEAR(VirtualForce(0.01, 0.04, 10.0), 0.3, 1e-12);
+}
+
+TEST(PseudoInverse, IsAnExactInverseAwayFromSingularities) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal;
+  RowsJacobian<8> J(8, 18);
+  for (int i = 0; i < J.rows(); ++i)
+    for (int j = 0; j < J.cols(); ++j) J(i, j) = normal(rng);
+  JointVector w_inv = JointVector::Ones(18);
+  SelectivelyDampedInverse<8> inverse;
+  inverse.Compute(J, w_inv, 0.04, 0.04);
+  EXPECT_EQ(inverse.num_damped(), 0);
+  Eigen::Matrix<double, 8, 1> y = Eigen::Matrix<double, 8, 1>::Random();
+  JointVector x(18);
+  inverse.Apply(y, x);
+  EXPECT_LT((J * x - y).norm(), 1e-9) << "J J# must be the identity for a well-conditioned J";
+}
+
+TEST(PseudoInverse, StaysBoundedAtASingularity) {
+  RowsJacobian<8> J = RowsJacobian<8>::Zero(8, 18);
+  J(0, 0) = 1.0;
+  J(1, 0) = 1.0;  // rank 1: rows 0 and 1 are parallel, the rest empty
+  SelectivelyDampedInverse<8> inverse;
+  inverse.Compute(J, JointVector::Ones(18), 0.04, 0.04);
+  Eigen::Matrix<double, 8, 1> y = Eigen::Matrix<double, 8, 1>::Ones();
+  JointVector x(18);
+  inverse.Apply(y, x);
+  EXPECT_TRUE(x.allFinite());
+  EXPECT_LT(x.norm(), 10.0) << "the damped inverse must not blow up on a rank-deficient J";
+  EXPECT_GT(inverse.num_damped(), 0);
+}
+
+TEST(TargetTrajectory, MovesOnAStraightLineWithBoundedSpeedAndArrives) {
+  TargetTrajectory trajectory(0.4, 2.0);
+  const Vector3d start(0.1, -0.2, 0.5), goal(0.4, 0.1, 0.9);
+  trajectory.Start(start, goal);
+  double previous_speed = 0.0;
+  for (int i = 0; i < 1000 && !trajectory.arrived(); ++i) {
+    trajectory.Advance(0.005);
+    const Vector3d p = trajectory.position();
+    const double off_line = ((p - start).cross(goal - start)).norm() / (goal - start).norm();
+    EXPECT_LT(off_line, 1e-12);
+    const double speed = trajectory.velocity().norm();
+    EXPECT_LE(speed, 0.4 + 1e-12);
+    EXPECT_LE(std::abs(speed - previous_speed), 2.0 * 0.005 + 1e-9) << "acceleration must stay bounded";
+    previous_speed = speed;
+  }
+  EXPECT_TRUE(trajectory.arrived());
+  EXPECT_EQ(trajectory.position(), goal);
+}
+
+TEST(SafetyFilter, LeavesAFeasibleVelocityUntouched) {
+  JointVector x_des = JointVector::Constant(4, 0.5), w = JointVector::Ones(4);
+  JointVector lo = JointVector::Constant(4, -1.0), hi = JointVector::Constant(4, 1.0), x(4);
+  AvoidJacobian G = AvoidJacobian::Zero(1, 4);
+  G(0, 0) = 1.0;
+  AvoidVector h = AvoidVector::Constant(1, -0.2);
+  const SafetyFilterResult r = FilterVelocity(x_des, w, lo, hi, G, h, x);
+  EXPECT_FALSE(r.active);
+  EXPECT_EQ(x, x_des);
+}
+
+TEST(SafetyFilter, EnforcesEveryRowAndBoundWithTheSmallestChange) {
+  JointVector x_des(3), w = JointVector::Ones(3), lo = JointVector::Constant(3, -1.0), hi = JointVector::Constant(3, 1.0);
+  x_des << -0.8, -0.8, 2.0;  // the last entry violates its bound
+  AvoidJacobian G(2, 3);
+  G << 1.0, 1.0, 0.0,  //
+      1.0, -1.0, 0.0;
+  AvoidVector h(2);
+  h << -0.5, -0.1;
+  JointVector x(3);
+  const SafetyFilterResult r = FilterVelocity(x_des, w, lo, hi, G, h, x);
+  EXPECT_TRUE(r.converged);
+  EXPECT_GE((G * x - h).minCoeff(), -1e-9) << "every damper row must hold";
+  EXPECT_EQ(x[2], 1.0);
+  EXPECT_NEAR(x[0], -0.25, 1e-6);  // the projection of (-0.8, -0.8) onto x0 + x1 >= -0.5
+  EXPECT_NEAR(x[1], -0.25, 1e-6);
+}
+
+TEST(Controller, ReachesAReachableTargetAndNeverMovesTheHeel) {
+  const RobotModel& model = Humanoid();
+  Controller controller(model, ControllerConfig::FromModel(model));
+  const Vector3d goal(0.30, -0.20, 0.95);
+  EXPECT_EQ(controller.SetTarget(Hand::kRight, goal), TargetStatus::kAccepted);
+  VectorXd q = model.rest_configuration();
+  for (int i = 0; i < 800; ++i) {
+    const StepResult& r = controller.Step(q);
+    for (const int j : model.GroupJoints("heel")) ASSERT_EQ(r.qdot[j], 0.0) << "the heel joints belong to walking";
+    q += 0.005 * r.qdot;
+  }
+  EXPECT_LT(controller.result().error_m[0], 0.01) << "the right hand should reach a target in front of it";
+}
+
+TEST(Controller, RejectsNonFiniteTargetsAndClampsAbsurdOnes) {
+  const RobotModel& model = Humanoid();
+  Controller controller(model, ControllerConfig::FromModel(model));
+  const VectorXd q = model.rest_configuration();
+  controller.Step(q);
+  const Vector3d before = controller.target(Hand::kRight);
+  EXPECT_EQ(controller.SetTarget(Hand::kRight, Vector3d(std::nan(""), 0, 1)), TargetStatus::kRejected);
+  EXPECT_EQ(controller.SetTarget(Hand::kRight, Vector3d(0, std::numeric_limits<double>::infinity(), 1)),
+            TargetStatus::kRejected);
+  EXPECT_EQ(controller.target(Hand::kRight), before) << "a rejected target must not replace the last one";
+  EXPECT_EQ(controller.SetTarget(Hand::kLeft, Vector3d(1e6, 0, 0)), TargetStatus::kClamped);
+  EXPECT_LE(controller.target(Hand::kLeft).norm(), controller.config().max_target_range + 1e-9);
+  const VectorXd q_end = RunFor(controller, q, 1.0);
+  EXPECT_TRUE(q_end.allFinite());
+}
+
+TEST(Controller, NeverOutputsNanAtAStretchedOutSingularPosture) {
+  const RobotModel& model = Humanoid();
+  for (const AvoidanceMode mode : {AvoidanceMode::kPaper, AvoidanceMode::kMultiPair}) {
+    ControllerConfig config = ControllerConfig::FromModel(model);
+    config.mode = mode;
+    Controller controller(model, config);
+    VectorXd q = model.rest_configuration();
+    // Both arms straight out forward: the elbow at its limit 0, a singular arm.
+    for (const char* j : {"r_elbow", "l_elbow", "r_shoulder_roll", "l_shoulder_roll", "r_shoulder_yaw"}) {
+      q[model.JointIndex(j)] = 0.0;
+    }
+    q[model.JointIndex("r_shoulder_pitch")] = q[model.JointIndex("l_shoulder_pitch")] = -1.5708;
+    controller.SetTarget(Hand::kRight, Vector3d(3.0, -0.17, 1.0));  // straight ahead, out of reach
+    controller.SetTarget(Hand::kLeft, Vector3d(0.0, 0.17, 1.0 + 1e-7));
+    for (int i = 0; i < 400; ++i) {
+      const StepResult& r = controller.Step(q);
+      ASSERT_TRUE(r.qdot.allFinite()) << "tick " << i << " in mode " << AvoidanceModeName(mode);
+      q += 0.005 * r.qdot;
+    }
+  }
+}
+
+TEST(Controller, RejectsAnInvalidConfiguration) {
+  const RobotModel& model = Humanoid();
+  Controller controller(model, ControllerConfig::FromModel(model));
+  VectorXd q = model.rest_configuration();
+  q[5] = std::nan("");
+  const StepResult& r = controller.Step(q);
+  EXPECT_EQ(r.status, StepStatus::kInvalidState);
+  EXPECT_TRUE(r.qdot.isZero());
+  EXPECT_EQ(controller.Step(VectorXd::Zero(3)).status, StepStatus::kInvalidState);
+}
+
+TEST(Controller, ReportsTheClosestPairWithItsWitnessPoints) {
+  const RobotModel& model = Humanoid();
+  Controller controller(model, ControllerConfig::FromModel(model));
+  const StepResult& r = controller.Step(model.rest_configuration());
+  ASSERT_GT(r.num_evaluated, 0);
+  EXPECT_FALSE(r.closest_a.empty());
+  EXPECT_NEAR((r.closest.p_WA - r.closest.p_WB - r.d * r.closest.nhat_BA_W).norm(), 0.0, 1e-9);
+  EXPECT_EQ(r.f, BlendingCoefficient(r.d, 0.04, 0.01));
+}
+
+TEST(Controller, GazeTurnsTheCameraTowardsThePoint) {
+  const RobotModel& model = Humanoid();
+  Controller controller(model, ControllerConfig::FromModel(model));
+  controller.SetGazePoint(Vector3d(0.6, 0.4, 0.8));
+  VectorXd q = model.rest_configuration();
+  controller.Step(q);
+  const double before = controller.result().gaze_error_rad;
+  RunFor(controller, q, 2.0);
+  EXPECT_GT(before, 0.3);
+  EXPECT_LT(controller.result().gaze_error_rad, 0.02) << "the head should aim the camera at the gaze point";
+}
+
+TEST(Controller, ConfigFromModelRejectsUnknownGains) {
+  RobotDescription description = robot_sim::LoadRobotDescription(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
+  description.parameters.gains["no_such_gain"] = 1.0;
+  const RobotModel model(description);
+  EXPECT_THROW(ControllerConfig::FromModel(model), ModelError);
+  ControllerConfig config;
+  EXPECT_TRUE(config.Set("task_gain", 3.0));
+  EXPECT_EQ(config.task_gain, 3.0);
+  config.d_b = 0.05;
+  EXPECT_THROW(config.Validate(), std::invalid_argument);
+}
+
+// Proves the 200 Hz path allocates nothing: Eigen's guard (EIGEN_RUNTIME_NO_MALLOC) and a
+// count of every operator new, across both modes, virtual segments, targets and switches.
+TEST(ControllerAllocation, StepAndRunTimeSettersAllocateNothing) {
+  const RobotModel& model = Humanoid();
+  for (const AvoidanceMode mode : {AvoidanceMode::kPaper, AvoidanceMode::kMultiPair}) {
+    ControllerConfig config = ControllerConfig::FromModel(model);
+    config.mode = mode;
+    Controller controller(model, config);
+    VectorXd q = model.rest_configuration();
+    VectorXd q_next = q;
+    const Capsule object{Vector3d(0, -0.1, -0.12), Vector3d(0, 0.1, -0.12), 0.03};
+    controller.Step(q);  // warm-up outside the guard (nothing lazy is expected, but be fair)
+    const long before = g_allocations.load();
+    Eigen::internal::set_is_malloc_allowed(false);
+    controller.SetGazeCapsulesEnabled(true);
+    controller.AttachObject(Hand::kRight, object);
+    controller.SetTarget(Hand::kRight, Vector3d(0.25, 0.10, 0.80));  // across the body
+    controller.SetTarget(Hand::kLeft, Vector3d(0.25, -0.10, 0.85));  // the arms must cross
+    int near_ticks = 0;
+    for (int i = 0; i < 600; ++i) {
+      if (i == 300) {
+        controller.SetTarget(Hand::kRight, Vector3d(0.02, -0.03, 0.72));  // inside the body
+        controller.SetGazePoint(Vector3d(0.5, 0.0, 0.9));
+        controller.DetachObject();
+        controller.world().SetSegmentPose(model.SegmentIndex("r_thigh"), Eigen::Isometry3d::Identity());
+      }
+      const StepResult& r = controller.Step(q);
+      near_ticks += r.yellow_pairs.empty() ? 0 : 1;
+      q_next.noalias() = q + 0.005 * r.qdot;
+      q.swap(q_next);
+    }
+    Eigen::internal::set_is_malloc_allowed(true);
+    EXPECT_EQ(g_allocations.load() - before, 0) << "Step() allocated in mode " << AvoidanceModeName(mode);
+    EXPECT_GT(near_ticks, 0) << "the run must exercise collision avoidance, not only the green zone";
+  }
+}
+
+}  // namespace
+}  // namespace pointguard::control
