@@ -1,0 +1,86 @@
+// `pointguard scenario NAME [--out DIR]`: the paper's experiments, headless and in lockstep.
+// `--list` names them; `--random N --seed S` runs the random safety campaign.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "pointguard/app/command.h"
+#include "pointguard/app/scenario_report.h"
+#include "pointguard/robot_sim/robot_model_file.h"
+#include "pointguard/robot_sim/scenario.h"
+
+namespace {
+
+namespace control = pointguard::control;
+namespace robot_sim = pointguard::robot_sim;
+
+struct ScenarioOptions {
+  std::string name;
+  std::string out = "out/scenario";
+  std::string model;
+  std::string mode;
+  std::string gaze_capsules;  // "", "on", "off"
+  bool list = false;
+  std::int64_t random = 0;
+  std::uint64_t seed = 1;
+};
+
+int RunScenarioCommand(const ScenarioOptions& o) {
+  if (o.list) {
+    for (const robot_sim::ScenarioInfo& info : robot_sim::ScenarioCatalog()) {
+      std::cout << info.name << "  " << info.summary << "\n";
+    }
+    return 0;
+  }
+  const std::filesystem::path model_path = o.model.empty() ? robot_sim::DefaultRobotModelPath() : o.model;
+  const control::RobotModel model = robot_sim::LoadRobotModel(model_path);
+  control::ControllerConfig config = control::ControllerConfig::FromModel(model);
+  if (!o.mode.empty() && !control::ParseAvoidanceMode(o.mode, config.mode)) {
+    throw std::runtime_error("--mode: '" + o.mode + "' is not 'paper' or 'multi-pair'");
+  }
+  if (o.random > 0) {
+    const nlohmann::json s = pointguard::app::RunCampaign(model, config, o.random, o.seed, o.out);
+    std::cout << "campaign: " << s["trials"] << " trials (seed " << o.seed << ", mode " << s["mode"].get<std::string>()
+              << "), " << s["ticks"] << " ticks\n"
+              << "  penetrations " << s["penetrations"] << ", nan " << s["nan_count"] << ", joint-limit violations "
+              << s["joint_limit_violations"] << ", min distance " << s["min_distance_m"] << " m\n"
+              << "  failing seeds " << s["failing_seeds"].dump() << "\n  " << o.out << "/summary.json\n";
+    return s["failing_seeds"].empty() ? 0 : 1;
+  }
+  if (o.name.empty()) throw std::runtime_error("name a scenario (see --list) or use --random N");
+  if (o.name.find('/') != std::string::npos || o.name.ends_with(".yaml")) {
+    if (!std::filesystem::exists(o.name)) throw std::runtime_error("scenario file '" + o.name + "' does not exist");
+    throw std::runtime_error("scenario file '" + o.name + "': scenario files are not supported yet; use a name from --list");
+  }
+  robot_sim::ScenarioSpec spec = robot_sim::MakeScenario(o.name, model);
+  if (!o.gaze_capsules.empty()) spec.gaze_capsules = o.gaze_capsules == "on";
+  const nlohmann::json s = pointguard::app::RunScenarioToDirectory(model, spec, config, o.out);
+  std::cout << "scenario " << o.name << " (" << s["params"]["mode"].get<std::string>() << "): " << s["ticks"]
+            << " ticks, min distance " << s["min_distance_m"] << " m, penetrations " << s["penetrations"] << ", nan "
+            << s["nan_count"] << ", joint-limit violations " << s["joint_limit_violations"] << "\n"
+            << "  final error right " << s["final_error_m"]["right"] << " m, left " << s["final_error_m"]["left"]
+            << " m; step " << s["step_time_us"]["median"] << " us median, " << s["step_time_us"]["p99"] << " us p99\n"
+            << "  " << o.out << "/log.csv, " << o.out << "/summary.json\n";
+  return s["penetrations"] == 0 && s["nan_count"] == 0 && s["joint_limit_violations"] == 0 ? 0 : 1;
+}
+
+const bool kRegistered = pointguard::app::RegisterCommand(
+    "scenario", "controller-only simulation of a paper experiment, or the random safety campaign", [](CLI::App& cmd) {
+      auto o = std::make_shared<ScenarioOptions>();
+      cmd.add_option("name", o->name, "scenario name (see --list)");
+      cmd.add_flag("--list", o->list, "list the built-in scenarios and exit");
+      cmd.add_option("--out", o->out, "output directory for log.csv and summary.json")->capture_default_str();
+      cmd.add_option("--model", o->model, "robot model YAML (default: robot_sim/models/humanoid.yaml)");
+      cmd.add_option("--mode", o->mode, "collision avoidance: 'multi-pair' (default) or 'paper' (closest pair only)");
+      cmd.add_option("--gaze-capsules", o->gaze_capsules, "force the occlusion-avoidance gaze capsules on or off")
+          ->check(CLI::IsMember({"on", "off"}));
+      cmd.add_option("--random", o->random, "run a random campaign of N trials instead of a named scenario")
+          ->check(CLI::NonNegativeNumber);
+      cmd.add_option("--seed", o->seed, "campaign seed; trial i uses seed + i, rerun one with --random 1 --seed <it>")
+          ->capture_default_str();
+      return [o] { return RunScenarioCommand(*o); };
+    });
+
+}  // namespace

@@ -1,0 +1,66 @@
+// Tests of the walking pattern generator (robot_sim/walking.h).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pointguard/control/collision_world.h"
+#include "pointguard/robot_sim/robot_model_file.h"
+#include "pointguard/robot_sim/walking.h"
+
+namespace pointguard::robot_sim {
+namespace {
+
+const control::RobotModel& Humanoid() {
+  static const control::RobotModel model = LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
+  return model;
+}
+
+TEST(WalkingPattern, WalksTheCommandedDistanceAndStops) {
+  WalkCommand command;  // 1.5 m, as in the paper's Fig. 8
+  const WalkingPattern walk(Humanoid(), command);
+  EXPECT_EQ(walk.Evaluate(0.0).heel_x, 0.0);
+  EXPECT_FALSE(walk.Evaluate(0.0).walking);
+  const WalkState end = walk.Evaluate(walk.end_time() + 1.0);
+  EXPECT_TRUE(end.done);
+  EXPECT_NEAR(end.heel_x, 1.5, 1e-12);
+  EXPECT_NEAR(end.p_W_foot[0].x(), 1.5, 1e-12);
+  EXPECT_NEAR(end.p_W_foot[1].x(), 1.5, 1e-12);
+  // The heel frame moves forward monotonically and continuously.
+  double previous = 0.0;
+  for (double t = 0.0; t < walk.end_time() + 0.5; t += 0.005) {
+    const double x = walk.Evaluate(t).heel_x;
+    EXPECT_GE(x, previous - 1e-12);
+    EXPECT_LT(x - previous, 0.005) << "the heel must not jump at t = " << t;
+    previous = x;
+  }
+}
+
+TEST(WalkingPattern, AlternatesFeetAndKeepsOneOnTheFloor) {
+  const WalkingPattern walk(Humanoid(), WalkCommand{});
+  for (double t = 0.0; t < walk.end_time(); t += 0.01) {
+    const WalkState s = walk.Evaluate(t);
+    EXPECT_TRUE(s.p_W_foot[0].z() < 1e-9 || s.p_W_foot[1].z() < 1e-9) << "both feet in the air at t = " << t;
+  }
+}
+
+TEST(WalkingPattern, PosesTheLegSegmentsAndTheHeelJoints) {
+  const control::RobotModel& model = Humanoid();
+  const WalkingPattern walk(model, WalkCommand{});
+  control::CollisionWorld world(model);
+  Eigen::VectorXd q = model.rest_configuration();
+  const double t = walk.command().start_time + 0.5 * walk.command().step_period;  // mid-swing of the right foot
+  walk.Apply(walk.Evaluate(t), q, world);
+  EXPECT_GT(q[model.JointIndex("heel_x")], 0.0);
+  control::KinematicsWorkspace ws(model);
+  control::ForwardKinematics(model, q, ws);
+  world.UpdatePoses(ws);
+  const int foot = model.SegmentIndex("r_foot");
+  EXPECT_GT(world.WorldPrimitives(foot)[0].a.z(), 0.045 + 0.01) << "the swing foot should be lifted";
+  // The thigh still starts at the hip.
+  const int thigh = model.SegmentIndex("r_thigh");
+  const Eigen::Vector3d hip = ws.X_WB() * model.segments()[static_cast<size_t>(thigh)].primitives[0].a;
+  EXPECT_NEAR((world.WorldPrimitives(thigh)[0].a - hip).norm(), 0.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace pointguard::robot_sim
