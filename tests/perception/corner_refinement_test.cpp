@@ -1,0 +1,109 @@
+#include "pointguard/perception/corner_refinement.h"
+
+#include <gtest/gtest.h>
+
+#include "pointguard/calibration/apriltag_detector.h"
+#include "synthetic_tag_image.h"
+
+namespace pointguard::perception {
+namespace {
+
+calibration::CameraModel Camera(double k1, double k2) {
+  calibration::CameraModel camera;
+  camera.width_px = 640;
+  camera.height_px = 480;
+  camera.fu = camera.fv = 460;
+  camera.cu = 319.5;
+  camera.cv = 239.5;
+  camera.distortion = {k1, k2, 0.0002, -0.0001};
+  return camera;
+}
+
+Eigen::Isometry3d Pose(double x, double y, double z, double ax, double ay, double az) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(x, y, z);
+  X.linear() = (Eigen::AngleAxisd(az, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(ay, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(ax, Eigen::Vector3d::UnitX()))
+                   .matrix();
+  return X;
+}
+
+struct Errors {
+  double detector_rms_px = 0, refined_rms_px = 0;
+  int images = 0;
+};
+
+Errors CornerErrors(const calibration::CameraModel& camera, const testing::TagImageSettings& look) {
+  const calibration::TagFamily family("tag36h11");
+  calibration::AprilTagDetector detector;
+  const double size = 0.1;
+  Errors errors;
+  double det_sq = 0, ref_sq = 0;
+  int corners = 0;
+  const Eigen::Isometry3d poses[] = {Pose(0, 0, 0.6, 0.2, -0.3, 0.1),
+                                     Pose(0.25, -0.15, 0.9, -0.4, 0.2, 0.7),
+                                     Pose(-0.35, 0.2, 1.0, 0.5, 0.4, -0.4),
+                                     Pose(0.4, 0.3, 1.3, 0.1, -0.6, 2.0),
+                                     Pose(-0.1, -0.3, 0.8, -0.3, -0.3, -2.5)};
+  for (const Eigen::Isometry3d& X_CT : poses) {
+    const cv::Mat image = testing::RenderTag(camera, X_CT, family, 17, size, look);
+    const auto detections = detector.Detect(image);
+    EXPECT_EQ(detections.size(), 1u) << "expected the rendered tag at " << X_CT.translation().transpose();
+    if (detections.size() != 1) continue;
+    const Corners2d truth = testing::TrueCorners(camera, X_CT, size);
+    const RefinedCorners refined = RefineTagCorners(image, camera, detections[0].corners_px, 8);
+    EXPECT_EQ(refined.refined_edges, 4);
+    for (int k = 0; k < 4; ++k) {
+      det_sq += (detections[0].corners_px[k] - truth[k]).squaredNorm();
+      ref_sq += (refined.px[k] - truth[k]).squaredNorm();
+      EXPECT_LT((camera.PixelToNormalized(refined.px[k]) - refined.xy[k]).norm(), 1e-9);
+      ++corners;
+    }
+    ++errors.images;
+  }
+  errors.detector_rms_px = std::sqrt(det_sq / std::max(corners, 1));
+  errors.refined_rms_px = std::sqrt(ref_sq / std::max(corners, 1));
+  return errors;
+}
+
+TEST(CornerRefinement, CleanImagesGiveCornersWithinTwentiethOfAPixel) {
+  const Errors e = CornerErrors(Camera(0, 0), {});
+  EXPECT_EQ(e.images, 5);
+  EXPECT_LT(e.refined_rms_px, 0.05) << "detector rms " << e.detector_rms_px;
+  EXPECT_LT(e.refined_rms_px, e.detector_rms_px / 2);
+}
+
+TEST(CornerRefinement, StrongBarrelDistortionIsFittedInUndistortedCoordinates) {
+  const Errors e = CornerErrors(Camera(-0.28, 0.07), {});
+  EXPECT_EQ(e.images, 5);
+  EXPECT_LT(e.refined_rms_px, 0.05) << "detector rms " << e.detector_rms_px;
+}
+
+TEST(CornerRefinement, NoiseAndBlurKeepCornersWithinATenthOfAPixel) {
+  testing::TagImageSettings look;
+  look.blur_sigma_px = 1.0;
+  look.noise_sigma = 6;
+  const Errors e = CornerErrors(Camera(-0.28, 0.07), look);
+  EXPECT_EQ(e.images, 5);
+  EXPECT_LT(e.refined_rms_px, 0.1) << "detector rms " << e.detector_rms_px;
+}
+
+TEST(CornerRefinement, DisabledOrTinyTagsKeepTheDetectorCorners) {
+  const calibration::CameraModel camera = Camera(-0.2, 0);
+  const Corners2d corners = {Eigen::Vector2d(100, 108), Eigen::Vector2d(108, 108),
+                             Eigen::Vector2d(108, 100), Eigen::Vector2d(100, 100)};
+  const cv::Mat image(480, 640, CV_8UC1, cv::Scalar(128));
+  const RefinedCorners tiny = RefineTagCorners(image, camera, corners, 8);
+  EXPECT_EQ(tiny.refined_edges, 0) << "a 1-pixel cell leaves no band to fit";
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(tiny.px[k], corners[k]);
+    EXPECT_LT((tiny.xy[k] - camera.PixelToNormalized(corners[k])).norm(), 1e-12);
+  }
+  CornerRefinementSettings off;
+  off.enabled = false;
+  EXPECT_EQ(RefineTagCorners(image, camera, corners, 8, off).refined_edges, 0);
+}
+
+}  // namespace
+}  // namespace pointguard::perception
