@@ -251,8 +251,10 @@ TEST(PipelineRun, PerceptionStallKeepsTheControlRateAndHoldsTheLostTargets) {
   const std::vector<std::string> state = log.Texts("track_right");
   const std::vector<double> goal = log.Doubles("target_right_x");
   std::size_t lost = 0;
+  bool seen = false;  // before the first frame the target is lost too (never seen)
   for (std::size_t i = 0; i < t.size(); ++i) {
-    if (state[i] != "lost") continue;
+    seen = seen || state[i] == "tracking";
+    if (!seen || state[i] != "lost") continue;
     ++lost;
     EXPECT_EQ(goal[i], goal[i - 1]) << "a lost target holds its last goal (tick " << i << ")";
   }
