@@ -34,7 +34,7 @@ int RunScenarioCommand(const ScenarioOptions& o) {
     }
     return 0;
   }
-  const std::filesystem::path model_path = o.model.empty() ? robot_sim::DefaultRobotModelPath() : o.model;
+  const std::filesystem::path model_path = o.model.empty() ? robot_sim::DefaultRobotModelPath() : std::filesystem::path(o.model);
   const control::RobotModel model = robot_sim::LoadRobotModel(model_path);
   control::ControllerConfig config = control::ControllerConfig::FromModel(model);
   if (!o.mode.empty() && !control::ParseAvoidanceMode(o.mode, config.mode)) {
