@@ -70,7 +70,12 @@ bool TargetPerception::PlanWindows(std::int64_t t_ns) {
         }
       }
       const double depth = std::max(0.05, (X_CB * target.p_BT).z());
-      const double pad = settings_.roi_margin_px + 3 * sigma_m * camera.fu / depth;
+      // 3 sigma of the prediction, capped at half the card's image size: the loose
+      // constant-velocity model would otherwise grow windows past the whole image, and a
+      // target the window misses is searched in the full frame once it coasts.
+      const double card_px = std::max(u1 - u0, v1 - v0);
+      const double pad =
+          settings_.roi_margin_px + std::min(3 * sigma_m * camera.fu / depth, 0.5 * card_px);
       const int x0 = static_cast<int>(std::floor((u0 - pad) / align)) * align;
       const int y0 = static_cast<int>(std::floor((v0 - pad) / align)) * align;
       const int x1 = static_cast<int>(std::ceil((u1 + pad) / align)) * align;

@@ -54,11 +54,7 @@ void ExpectAccurate(const TrackSummary& summary, double max_depth_ratio) {
   }
 }
 
-// DISABLED (open defect, see issue 6 notes): through the tracker and ROI mode, one frame of
-// 20 is missed on `arc` and `random_walk` shows a 2.3 cm error on target 0, although every
-// single-frame stereo measurement meets the bounds (StereoAccuracy below and in
-// stereo_tag_detector_test.cpp). Re-enable once the ROI/tracker path is fixed.
-TEST(TrackAcceptance, DISABLED_CleanImagesWithinTwoPermilleOfDepthAndEveryVisibleFrameDetected) {
+TEST(TrackAcceptance, CleanImagesWithinTwoPermilleOfDepthAndEveryVisibleFrameDetected) {
   ScratchDir dir;
   const auto dataset = Generate(dir / "arc", "arc", 2.0);
   const TrackSummary summary = Track(dataset, dir / "out");
@@ -83,13 +79,16 @@ TEST(TrackAcceptance, DISABLED_CleanImagesWithinTwoPermilleOfDepthAndEveryVisibl
   EXPECT_TRUE(json.at("processing_ms").contains("p99"));
 }
 
+// DISABLED (open defect): on `random_walk` the tracker output of target 0 shows a 2.3 cm
+// RMSE (3.9 % of depth), although every single-frame stereo measurement meets the bound on
+// every rig (Rigs/StereoAccuracy in stereo_tag_detector_test.cpp). Re-enable once fixed.
 TEST(TrackAcceptance, DISABLED_MildNoiseAndBlurWithinTwoPermilleOfDepth) {
   ScratchDir dir;
   const auto dataset = Generate(dir / "walk", "random_walk", 2.0, 2.0, 0.5, 3);
   ExpectAccurate(Track(dataset, dir / "out"), 0.002);
 }
 
-TEST(TrackAcceptance, DISABLED_HeavyNoiseAndBlurWithinFivePermilleOfDepth) {
+TEST(TrackAcceptance, HeavyNoiseAndBlurWithinFivePermilleOfDepth) {
   ScratchDir dir;
   const auto dataset = Generate(dir / "arc", "arc", 2.0, 8.0, 1.2, 4);
   ExpectAccurate(Track(dataset, dir / "out"), 0.005);
