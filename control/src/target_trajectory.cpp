@@ -36,8 +36,11 @@ void TargetTrajectory::Advance(double dt) {
     return;
   }
   const double remaining = length_ - s_;
-  // Accelerate, cruise, or brake so as to stop exactly on the goal.
-  const double brake_speed = std::sqrt(2.0 * max_acceleration_ * remaining);
+  // Accelerate, cruise, or brake so as to stop exactly on the goal. The braking speed is the
+  // discrete one: v, v - a dt, v - 2 a dt, ... covers `remaining` in whole ticks, so that the
+  // speed never drops by more than a dt per tick (sqrt(2 a s) would, slightly, at 200 Hz).
+  const double a_dt = max_acceleration_ * dt;
+  const double brake_speed = a_dt * (std::sqrt(0.25 + 2.0 * remaining / (a_dt * dt)) - 0.5);
   speed_ = std::min({speed_ + max_acceleration_ * dt, max_speed_, brake_speed});
   s_ = std::min(length_, s_ + speed_ * dt);
   p_ref_ = s_ >= length_ ? p_goal_ : Eigen::Vector3d(p_start_ + s_ * direction_);

@@ -63,7 +63,7 @@ ScenarioSpec MakeScenario(std::string_view name, const control::RobotModel& mode
     // thigh: the hand swept along the straight line between them cuts through the front of the
     // pelvis and the thigh, so the arm must go around them (the paper's Fig. 6).
     s.duration = 7.0;
-    s.events = {At(0.0, Hand::kRight, 0.20, -0.05, 0.65), At(2.0, Hand::kRight, -0.02, -0.27, 0.45)};
+    s.events = {At(0.0, Hand::kRight, 0.25, 0.05, 0.60), At(2.0, Hand::kRight, -0.06, -0.25, 0.48)};
   } else if (name == "walking") {
     s.duration = 9.5;
     s.walk = WalkCommand{};

@@ -4,7 +4,7 @@
 //
 // A new goal starts a straight line from where the hand is now. Along it the reference moves
 // with a bounded speed and acceleration (a trapezoidal profile that brakes to stop on the
-// goal), so neither the task velocity nor the joint velocities jump when a target arrives.
+// goal; the tick that lands on it may stop from up to twice a dt), so neither the task velocity nor the joint velocities jump when a target arrives.
 // A goal that arrives while the reference is moving keeps the current speed along the new
 // line (bounded), so targets updated at 10 Hz give a smooth pursuit rather than a stutter.
 // Allocation-free and exception-free.
