@@ -9,8 +9,6 @@ set(POINTGUARD_DDS_LOOPBACK_URI "file://${PROJECT_SOURCE_DIR}/app/dds/cyclonedds
 set(POINTGUARD_TEST_ENV
   "CYCLONEDDS_URI=${POINTGUARD_DDS_LOOPBACK_URI}"
   "POINTGUARD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-# gtest_discover_tests forwards PROPERTIES through one more list expansion: keep the ';'.
-string(REPLACE ";" "\\;" POINTGUARD_TEST_ENV_ESCAPED "${POINTGUARD_TEST_ENV}")
 
 # pointguard_add_gtest(NAME SOURCES a.cpp b.cpp LIBS pointguard::control [LABELS x])
 # One ctest entry per TEST(); binaries land in build/bin/tests.
@@ -25,7 +23,10 @@ function(pointguard_add_gtest name)
   gtest_discover_tests(${name}
     TEST_PREFIX "${name}."
     DISCOVERY_TIMEOUT 120
-    PROPERTIES ENVIRONMENT "${POINTGUARD_TEST_ENV_ESCAPED}" LABELS "${ARG_LABELS}")
+    # gtest_discover_tests splits list-valued properties, so each property holds one value.
+    PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=${POINTGUARD_DDS_LOOPBACK_URI}"
+               ENVIRONMENT_MODIFICATION "POINTGUARD_SOURCE_DIR=set:${PROJECT_SOURCE_DIR}"
+               LABELS "${ARG_LABELS}")
 endfunction()
 
 # pointguard_add_benchmark(NAME SOURCES a.cpp LIBS ...): build/bin/bench/bench_NAME, run by `make bench`.
