@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <regex>
 
 #include "scratch_dir.h"
@@ -12,32 +15,18 @@ namespace {
 using testing::ScratchDir;
 
 // EuRoC MH_01_easy mav0/cam0/sensor.yaml as the dataset ships it, OpenCV header included.
-constexpr const char* kEurocCam0 = R"(%YAML:1.0
-# General sensor definitions.
-sensor_type: camera
-comment: VI-Sensor cam0 (MT9M034)
+const std::filesystem::path kEurocCam0Path =
+    std::filesystem::path(POINTGUARD_SOURCE_DIR) / "tests/data/euroc_mh01/cam0/sensor.yaml";
 
-# Sensor extrinsics wrt. the body-frame.
-T_BS:
-  cols: 4
-  rows: 4
-  data: [0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975,
-         0.999557249008, 0.0149672133247, 0.025715529948, -0.064676986768,
-        -0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949,
-         0.0, 0.0, 0.0, 1.0]
+std::string EurocCam0Text() {
+  std::ifstream in(kEurocCam0Path, std::ios::binary);
+  EXPECT_TRUE(in.good()) << "missing test data " << kEurocCam0Path;
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
-# Camera specific definitions.
-rate_hz: 20
-resolution: [752, 480]
-camera_model: pinhole
-intrinsics: [458.654, 457.296, 367.215, 248.375] #fu, fv, cu, cv
-distortion_model: radial-tangential
-distortion_coefficients: [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]
-)";
-
-// kEurocCam0 with `from` replaced by `to` (exactly one occurrence).
+// The EuRoC cam0 file with `from` replaced by `to` (exactly one occurrence).
 std::string EurocWith(const std::string& from, const std::string& to) {
-  std::string text = kEurocCam0;
+  std::string text = EurocCam0Text();
   const std::size_t at = text.find(from);
   EXPECT_NE(at, std::string::npos) << "'" << from << "' must occur in the EuRoC text";
   if (at != std::string::npos) text.replace(at, from.size(), to);
@@ -94,7 +83,7 @@ TEST(SensorYaml, WriteThenReadGivesTheSameSensor) {
 
 TEST(SensorYaml, ReadsTheRealEurocFileForm) {
   ScratchDir dir;
-  const CameraSensor sensor = ReadSensorYaml(dir.Write("sensor.yaml", kEurocCam0));
+  const CameraSensor sensor = ReadSensorYaml(dir.Write("sensor.yaml", EurocCam0Text()));
   EXPECT_EQ(sensor.camera.width_px, 752);
   EXPECT_EQ(sensor.camera.height_px, 480);
   EXPECT_DOUBLE_EQ(sensor.camera.fu, 458.654);

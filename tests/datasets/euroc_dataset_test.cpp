@@ -148,53 +148,9 @@ TEST(EurocDataset, OpensTheMav0FolderItselfToo) {
   EXPECT_EQ(EurocReader(dir / "mav0").size(), 3u);
 }
 
-// EuRoC's own form: `%YAML:1.0` sensor files with comments, CRLF-free csv with the real
-// header, 19-digit nanosecond names, no targets0.
-constexpr const char* kEurocCam0Yaml = R"(%YAML:1.0
-# General sensor definitions.
-sensor_type: camera
-comment: VI-Sensor cam0 (MT9M034)
-
-# Sensor extrinsics wrt. the body-frame.
-T_BS:
-  cols: 4
-  rows: 4
-  data: [0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975,
-         0.999557249008, 0.0149672133247, 0.025715529948, -0.064676986768,
-        -0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949,
-         0.0, 0.0, 0.0, 1.0]
-
-# Camera specific definitions.
-rate_hz: 20
-resolution: [752, 480]
-camera_model: pinhole
-intrinsics: [458.654, 457.296, 367.215, 248.375] #fu, fv, cu, cv
-distortion_model: radial-tangential
-distortion_coefficients: [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]
-)";
-
-constexpr const char* kEurocCam1Yaml = R"(%YAML:1.0
-# General sensor definitions.
-sensor_type: camera
-comment: VI-Sensor cam1 (MT9M034)
-
-# Sensor extrinsics wrt. the body-frame.
-T_BS:
-  cols: 4
-  rows: 4
-  data: [0.0125552670891, -0.999755099723, 0.0182237714554, -0.0198435579556,
-         0.999598781151, 0.0130119051815, 0.0251588363115, 0.0453689425024,
-        -0.0253898008918, 0.0179005838253, 0.999517347078, 0.00786212447038,
-         0.0, 0.0, 0.0, 1.0]
-
-# Camera specific definitions.
-rate_hz: 20
-resolution: [752, 480]
-camera_model: pinhole
-intrinsics: [457.587, 456.134, 379.999, 255.238] #fu, fv, cu, cv
-distortion_model: radial-tangential
-distortion_coefficients: [-0.28368365,  0.07451284, -0.00010473, -3.55590700e-05]
-)";
+// EuRoC's own form: `%YAML:1.0` sensor files with comments (MH_01_easy's, as shipped),
+// CRLF-free csv with the real header, 19-digit nanosecond names, no targets0.
+const fs::path kEurocMh01 = fs::path(POINTGUARD_SOURCE_DIR) / "tests/data/euroc_mh01";
 
 fs::path WriteEurocFixture(const std::string& name) {
   const fs::path dir = FreshDir(name);
@@ -204,7 +160,7 @@ fs::path WriteEurocFixture(const std::string& name) {
   for (const char* camera : {"cam0", "cam1"}) {
     const fs::path cam = dir / "mav0" / camera;
     fs::create_directories(cam / "data");
-    WriteText(cam / "sensor.yaml", camera == std::string("cam0") ? kEurocCam0Yaml : kEurocCam1Yaml);
+    fs::copy_file(kEurocMh01 / camera / "sensor.yaml", cam / "sensor.yaml");
     std::string csv = "#timestamp [ns],filename\n";
     for (const std::int64_t t : stamps) {
       csv += std::to_string(t) + "," + std::to_string(t) + ".png\n";
