@@ -583,12 +583,12 @@ struct StereoRenderer::Impl {
 
     const cv::Mat& background = raster.Background(room, wall, floor, X_BC);
     background.copyTo(radiance);
-    std::vector<long> square_total(cards.size(), 0), square_visible(cards.size(), 0);
+    std::vector<long> square_total(cards.size(), 0), square_visible(cards.size(), 0), square_behind_occluder(cards.size(), 0);
     cv::Rect region;
     for (const CardInCamera& card : cards) region |= card.rect;
     for (const CapsuleInCamera& capsule : capsules) region |= capsule.rect;
     if (region.area() > 0) {
-      Rasterise(raster, region, background, light_C, square_total, square_visible);
+      Rasterise(raster, region, background, light_C, square_total, square_visible, square_behind_occluder);
     }
 
     CameraView view;
@@ -617,6 +617,9 @@ struct StereoRenderer::Impl {
       }
       target.visible_fraction =
           square_total[i] > 0 ? static_cast<double>(square_visible[i]) / static_cast<double>(square_total[i]) : 0;
+      target.occluder_fraction = square_total[i] > 0
+                                     ? static_cast<double>(square_behind_occluder[i]) / static_cast<double>(square_total[i])
+                                     : 0;
       target.visibility = square_visible[i] == square_total[i] && square_total[i] > 0
                               ? TargetVisibility::kVisible
                               : TargetVisibility::kOccluded;
@@ -628,7 +631,7 @@ struct StereoRenderer::Impl {
   // Draws the primitives over the background inside `region` (pixel rows and columns).
   void Rasterise(const CameraRaster& raster, const cv::Rect& region, const cv::Mat& background,
                  const Vector3d& light_C, std::vector<long>& square_total,
-                 std::vector<long>& square_visible) {
+                 std::vector<long>& square_visible, std::vector<long>& square_behind_occluder) {
     const FrameTracer tracer(cards, capsules, light_C);
     const int n = settings.supersampling;
     const float inv_samples = 1.0f / static_cast<float>(n * n);
@@ -670,6 +673,7 @@ struct StereoRenderer::Impl {
           const std::size_t i = static_cast<std::size_t>(std::countr_zero(bits));
           ++square_total[i];
           if (centre.surface >> kCellBits == static_cast<int>(i) && centre.surface >= 0) ++square_visible[i];
+          if (tracer.Smooth(centre.surface)) ++square_behind_occluder[i];  // a capsule or sphere is nearer
         }
         const int surface = centre.surface;
         if (corners_agree && s00.surface == surface) {

@@ -41,6 +41,7 @@ ClosedLoop::ClosedLoop(const control::RobotModel& model, const control::Controll
   p_W_rest_hand_ = {ws.PointInWorld(right), ws.PointInWorld(left)};
   track_state_.fill(perception::TrackState::kLost);
   metrics_.min_distance_m = kInf;
+  metrics_.min_gaze_clearance_m = kInf;
 }
 
 void ClosedLoop::Deliver(const TargetHandoff& handoff, std::int64_t now_ns) {
@@ -103,9 +104,18 @@ void ClosedLoop::Tick(std::int64_t tick, std::int64_t t_ns, std::int64_t start_n
                                      (after.velocity_clamps - before.velocity_clamps);
 
   ++metrics_.ticks;
-  if (r.num_evaluated > 0) {
-    metrics_.min_distance_m = std::min(metrics_.min_distance_m, r.d);
-    if (r.d < 0.0) ++metrics_.penetrations;
+  // The world's pair list starts with the model's pairs; the added segments' pairs follow.
+  const control::CollisionWorld& world = controller_.world();
+  const std::size_t num_robot_pairs = model_.collision_pairs().size();
+  const double d_a = controller_.config().d_a;
+  world.Evaluate(world.pairs().first(num_robot_pairs), d_a, self_report_);
+  if (self_report_.num_evaluated > 0) {
+    metrics_.min_distance_m = std::min(metrics_.min_distance_m, self_report_.closest.distance);
+    if (self_report_.closest.distance < 0.0) ++metrics_.penetrations;
+  }
+  world.Evaluate(world.pairs().subspan(num_robot_pairs), d_a, virtual_report_);
+  if (virtual_report_.num_evaluated > 0) {
+    metrics_.min_gaze_clearance_m = std::min(metrics_.min_gaze_clearance_m, virtual_report_.closest.distance);
   }
   if (r.status != control::StepStatus::kOk) ++metrics_.invalid_steps;
   bool lost = false;

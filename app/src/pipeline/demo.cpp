@@ -1,8 +1,12 @@
 #include "pointguard/app/pipeline/demo.h"
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <sstream>
+#include <vector>
 
 #include "pointguard/app/pipeline/run_pipeline.h"
 #include "pointguard/app/record/replay.h"
@@ -24,10 +28,41 @@ double MeanOfHands(const nlohmann::json& v) {
   return n > 0 ? sum / n : 0.0;
 }
 
+// The worse hand's value, or +inf when a hand has none.
+double WorstOfHands(const nlohmann::json& v) {
+  double worst = 0;
+  for (const char* hand : {"right", "left"}) {
+    if (!v.contains(hand) || !v[hand].is_number()) return std::numeric_limits<double>::infinity();
+    worst = std::max(worst, v[hand].get<double>());
+  }
+  return worst;
+}
+
+nlohmann::json Side(const nlohmann::json& run) {
+  return {{"target_visible_fraction", run["target_visible_fraction"]},
+          {"visible_fraction", run["perception"]["visible_fraction"]},
+          {"hidden_by_robot_frames", {run["perception"]["targets"][0]["hidden_by_robot_frames"],
+                                      run["perception"]["targets"][1]["hidden_by_robot_frames"]}},
+          {"detection_rate", run["detection_rate"]},
+          {"lost_target_ticks", run["lost_target_ticks"]},
+          {"hand_true_target_error_mean_m", run["hand_true_target_error_mean_m"]},
+          {"penetrations", run["penetrations"]},
+          {"min_distance_m", run["min_distance_m"]},
+          {"min_gaze_clearance_m", run["min_gaze_clearance_m"]}};
+}
+
+std::string Percent(const nlohmann::json& v) {
+  if (!v.is_number()) return "-";
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(1) << 100 * v.get<double>() << "%";
+  return text.str();
+}
+
 }  // namespace
 
 int RunClosedLoopDemo(const DemoOptions& options, std::ostream& console) {
   namespace fs = std::filesystem;
+  const auto wall_start = std::chrono::steady_clock::now();
   RunOptions on;
   on.source = SourceKind::kSim;
   on.input = "arc";
@@ -40,11 +75,18 @@ int RunClosedLoopDemo(const DemoOptions& options, std::ostream& console) {
   PrintRunSummary(main, console);
 
   nlohmann::json demo;
-  demo["occlusion_avoidance_on"] = {{"target_visible_fraction", main["target_visible_fraction"]},
-                                    {"hand_true_target_error_mean_m", main["hand_true_target_error_mean_m"]},
-                                    {"penetrations", main["penetrations"]}, {"min_distance_m", main["min_distance_m"]}};
-  bool ok = main["penetrations"].get<std::int64_t>() == 0 && main["target_visible_fraction"].is_number() &&
-            main["target_visible_fraction"].get<double>() == 1.0;
+  demo["occlusion_avoidance_on"] = Side(main);
+  const double rmse_ratio = WorstOfHands(main["tracking_rmse_depth_ratio"]);
+  demo["tracking_rmse_depth_ratio_bound"] = kCleanTrackingRmseDepthRatio;
+  struct Check {
+    const char* what;
+    bool ok;
+  };
+  std::vector<Check> checks = {
+      {"0 penetrations", main["penetrations"].get<std::int64_t>() == 0},
+      {"100% target visibility with occlusion avoidance", main["target_visible_fraction"].is_number() &&
+                                                              main["target_visible_fraction"].get<double>() == 1.0},
+      {"tracking RMSE <= 0.2% of depth", rmse_ratio <= kCleanTrackingRmseDepthRatio}};
 
   if (options.compare && !StopRequested()) {
     RunOptions off = on;
@@ -57,13 +99,23 @@ int RunClosedLoopDemo(const DemoOptions& options, std::ostream& console) {
     const nlohmann::json without = RunPipeline(off, quiet);
     const double error_on = MeanOfHands(main["hand_true_target_error_mean_m"]);
     const double error_off = MeanOfHands(without["hand_true_target_error_mean_m"]);
-    demo["occlusion_avoidance_off"] = {{"target_visible_fraction", without["target_visible_fraction"]},
-                                       {"hand_true_target_error_mean_m", without["hand_true_target_error_mean_m"]},
-                                       {"penetrations", without["penetrations"]}, {"min_distance_m", without["min_distance_m"]}};
+    demo["occlusion_avoidance_off"] = Side(without);
     demo["hand_error_cost_m"] = error_on - error_off;
-    console << std::setprecision(4) << "  visible fraction: on " << main["target_visible_fraction"] << ", off "
-            << without["target_visible_fraction"] << "; mean hand-target error: on " << 1000 * error_on << " mm, off "
-            << 1000 * error_off << " mm (cost " << 1000 * (error_on - error_off) << " mm)\n";
+    const bool lower = without["target_visible_fraction"].is_number() &&
+                       without["target_visible_fraction"].get<double>() < main["target_visible_fraction"].get<double>();
+    checks.push_back({"lower visibility without it", lower});
+    console << std::setprecision(4)
+            << "  occlusion avoidance          on        off\n"
+            << "  target visible fraction      " << std::setw(8) << Percent(main["target_visible_fraction"]) << "  "
+            << std::setw(8) << Percent(without["target_visible_fraction"]) << "   (frames not hidden by the robot)\n"
+            << "  frames hidden (right, left)  " << std::setw(3) << main["perception"]["targets"][0]["hidden_by_robot_frames"]
+            << ", " << std::setw(3) << main["perception"]["targets"][1]["hidden_by_robot_frames"] << "  " << std::setw(3)
+            << without["perception"]["targets"][0]["hidden_by_robot_frames"] << ", " << std::setw(3)
+            << without["perception"]["targets"][1]["hidden_by_robot_frames"] << "\n"
+            << "  ticks with a target lost     " << std::setw(8) << main["lost_target_ticks"] << "  " << std::setw(8)
+            << without["lost_target_ticks"] << "\n"
+            << "  mean |hand - true target|    " << std::setw(5) << 1000 * error_on << " mm  " << std::setw(5)
+            << 1000 * error_off << " mm   (cost of occlusion avoidance " << 1000 * (error_on - error_off) << " mm)\n";
   }
   if (options.check_replay && !StopRequested()) {
     ReplayOptions replay;
@@ -73,11 +125,21 @@ int RunClosedLoopDemo(const DemoOptions& options, std::ostream& console) {
     console << "demo: replay --check of the run (lockstep, bit for bit):\n  ";
     const int code = RunReplay(replay, console);
     demo["replay_identical"] = code == 0;
-    ok = ok && code == 0;
+    checks.push_back({"bit-identical replay", code == 0});
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  demo["wall_s"] = wall_s;
+  bool ok = true;
+  std::string failed;
+  for (const Check& c : checks) {
+    demo["checks"][c.what] = c.ok;
+    ok = ok && c.ok;
+    if (!c.ok) failed += std::string(failed.empty() ? "" : ", ") + c.what;
   }
   WriteJsonFile((fs::path(options.out) / "demo.json").string(), demo);
-  console << "demo: " << (ok ? "PASS" : "FAIL") << " (0 penetrations, 100% target visibility, bit-identical replay); "
-          << options.out << "/stereo.mp4, fig7.png, targets.png, hand_error.png, demo.json\n";
+  console << std::setprecision(3) << "demo: " << (ok ? "PASS" : "FAIL (" + failed + ")") << " in " << wall_s << " s: ";
+  for (std::size_t i = 0; i < checks.size(); ++i) console << (i ? ", " : "") << checks[i].what;
+  console << "\n  " << options.out << "/stereo.mp4, fig7.png, targets.png, hand_error.png, summary.json, demo.json\n";
   return ok ? 0 : 1;
 }
 

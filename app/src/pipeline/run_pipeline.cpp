@@ -20,6 +20,7 @@
 #include "pointguard/app/pipeline/annotate.h"
 #include "pointguard/app/pipeline/closed_loop.h"
 #include "pointguard/app/pipeline/perception_stage.h"
+#include "pointguard/app/pipeline/pointing.h"
 #include "pointguard/app/pipeline/sim_world.h"
 #include "pointguard/app/plot/run_plots.h"
 #include "pointguard/app/progress_bar.h"
@@ -135,6 +136,7 @@ struct FrameTruth {
 struct TargetStats {
   std::int64_t frames = 0, countable = 0, detected_countable = 0, triangulated = 0, hidden = 0;
   double sq_error_sum = 0;
+  double sq_depth_ratio_sum = 0;  // (error / depth in C0)^2, perception's accuracy measure
   std::int64_t error_samples = 0;
 };
 
@@ -237,7 +239,10 @@ class Recorder {
       targets_csv_ << result.capture_ns << ',' << t.id << ',' << Exact(p_B.x()) << ',' << Exact(p_B.y()) << ','
                    << Exact(p_B.z()) << '\n';
       if (truth.p_W[hand]) {
-        st.sq_error_sum += (p_W - *truth.p_W[hand]).squaredNorm();
+        const double e = (p_W - *truth.p_W[hand]).norm();
+        const double depth = (result.X_WC0.inverse() * *truth.p_W[hand]).z();
+        st.sq_error_sum += e * e;
+        st.sq_depth_ratio_sum += std::pow(e / std::max(1e-3, depth), 2);
         ++st.error_samples;
       }
     }
@@ -281,13 +286,16 @@ class Recorder {
     double min_visible = 1.0;
     bool any_visibility = false;
     const auto& described = setup_.perception->targets().targets;
-    nlohmann::json rate = nlohmann::json::object(), rmse = nlohmann::json::object(), visible = nlohmann::json::object();
+    nlohmann::json rate = nlohmann::json::object(), rmse = nlohmann::json::object(), visible = nlohmann::json::object(),
+                   rmse_ratio = nlohmann::json::object();
     for (std::size_t i = 0; i < stats_.size(); ++i) {
       const TargetStats& st = stats_[i];
       const std::string hand(datasets::HandName(described[i].hand));
       const double detection_rate = st.countable > 0 ? static_cast<double>(st.detected_countable) / static_cast<double>(st.countable) : kNan;
       rate[hand] = Finite(detection_rate);
       rmse[hand] = st.error_samples > 0 ? nlohmann::json(std::sqrt(st.sq_error_sum / static_cast<double>(st.error_samples))) : nlohmann::json(nullptr);
+      rmse_ratio[hand] = st.error_samples > 0 ? nlohmann::json(std::sqrt(st.sq_depth_ratio_sum / static_cast<double>(st.error_samples)))
+                                              : nlohmann::json(nullptr);
       if (setup_.has_truth && st.frames > 0 && (setup_.world || setup_.reader)) {
         const double fraction = 1.0 - static_cast<double>(st.hidden) / static_cast<double>(st.frames);
         visible[hand] = fraction;
@@ -300,6 +308,7 @@ class Recorder {
     }
     j["detection_rate"] = rate;
     j["tracking_rmse_m"] = rmse;
+    j["tracking_rmse_depth_ratio"] = rmse_ratio;
     j["visible_fraction"] = visible;
     j["target_visible_fraction"] = any_visibility ? nlohmann::json(min_visible) : nlohmann::json(nullptr);
     j["targets"] = per_target;
@@ -396,7 +405,7 @@ FrameTruth SimTruth(const SimCapture& capture) {
   for (std::size_t i = 0; i < 2; ++i) {
     truth.p_W[i] = capture.X_WT[i].translation();
     truth.hidden[i] = capture.hidden[i];
-    truth.countable[i] = capture.in_view[i] && !capture.hidden[i];
+    truth.countable[i] = capture.visible[i];
   }
   return truth;
 }
@@ -522,6 +531,13 @@ RunSetup Setup(const RunOptions& o) {
       s.duration_ns = o.duration_s ? static_cast<std::int64_t>(std::llround(*o.duration_s * 1e9)) : 0;
       break;
     }
+  }
+  // The gaze capsules sized from the cards and the rig; the file's controller fields win.
+  ApplyPointingDefaults(s.perception->targets(), s.perception->rig(), s.world != nullptr, s.config.controller);
+  if (!s.config_text.empty()) {
+    RunConfig from_file = s.config;
+    ApplyRunConfigText(s.config_text, o.config_file, from_file);
+    s.config.controller = from_file.controller;
   }
   return s;
 }
@@ -811,12 +827,14 @@ nlohmann::json RunPipeline(const RunOptions& options, std::ostream& console) {
   summary["frames"] = perception["frames"];
   summary["detection_rate"] = perception["detection_rate"];
   summary["tracking_rmse_m"] = perception["tracking_rmse_m"];
+  summary["tracking_rmse_depth_ratio"] = perception["tracking_rmse_depth_ratio"];
   summary["target_visible_fraction"] = perception["target_visible_fraction"];
   summary["perception"] = perception;
   summary["ticks"] = m.ticks;
   summary["handoffs"] = m.handoffs;
   summary["min_distance_m"] = Finite(m.min_distance_m);
   summary["penetrations"] = m.penetrations;
+  summary["min_gaze_clearance_m"] = Finite(m.min_gaze_clearance_m);
   summary["invalid_steps"] = m.invalid_steps;
   summary["joint_limit_violations"] = m.joint_limit_violations;
   summary["occlusion_state_changes"] = m.occlusion_state_changes;
@@ -903,6 +921,10 @@ void ReplayFromInputs(const ReplayRequest& request, const RunOptions& o, const n
   RunConfig config;
   config.controller = control::ControllerConfig::FromModel(model);
   if (!o.config_file.empty()) ApplyRunConfigFile(o.config_file, config);
+  // The controller exactly as the run had it (pointing defaults and the file included).
+  for (const auto& [name, value] : request.summary.at("params").items()) {
+    if (value.is_number()) config.controller.Set(name, value.get<double>());
+  }
   config.sim.occlusion_avoidance = run.value("occlusion_avoidance", true);
   config.sim.walk = run.value("walk", false);
   if (o.duration_s) config.sim.duration_s = *o.duration_s;

@@ -48,8 +48,12 @@ SimCapture SimWorld::Render(double t_s, const Eigen::VectorXd& q, std::uint64_t 
   for (std::size_t i = 0; i < 2; ++i) {
     const robot_sim::TargetView& l = view.left.targets[i];
     const robot_sim::TargetView& r = view.right.targets[i];
-    capture.hidden[i] = l.visibility == robot_sim::TargetVisibility::kOccluded ||
-                        r.visibility == robot_sim::TargetVisibility::kOccluded;
+    // Hidden by the robot: some of the black square is behind the robot's own body in some eye
+    // (another card in front does not count: that is the world, not the robot).
+    capture.hidden[i] = (l.visibility == robot_sim::TargetVisibility::kOccluded && l.occluder_fraction > 0) ||
+                        (r.visibility == robot_sim::TargetVisibility::kOccluded && r.occluder_fraction > 0);
+    capture.visible[i] = l.visibility == robot_sim::TargetVisibility::kVisible &&
+                         r.visibility == robot_sim::TargetVisibility::kVisible;
     capture.in_view[i] = l.visibility != robot_sim::TargetVisibility::kOutOfView &&
                          r.visibility != robot_sim::TargetVisibility::kOutOfView;
   }

@@ -90,11 +90,14 @@ enum class TargetVisibility {
 // What one camera sees of one target.
 // Invariant: corners_px[k] = camera.Project(X_CT * TagCorners(tag_size_m)[k]) (NaN when that
 // corner is behind the camera); visible_fraction in [0, 1] is the share of the pixel centres
-// inside the black square at which the tag is the nearest surface (0 when out of view).
+// inside the black square at which the tag is the nearest surface (0 when out of view), and
+// occluder_fraction <= 1 - visible_fraction the share at which an Occluder is (the robot's own
+// body, as opposed to another card): occluder_fraction > 0 is "hidden by the robot".
 struct TargetView {
   int id = 0;
   TargetVisibility visibility = TargetVisibility::kOutOfView;
   double visible_fraction = 0;
+  double occluder_fraction = 0;
   std::array<Eigen::Vector2d, 4> corners_px{};
 };
 

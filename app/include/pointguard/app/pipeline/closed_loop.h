@@ -43,8 +43,11 @@ struct TargetHandoff {
 struct ClosedLoopMetrics {
   std::int64_t ticks = 0;
   std::int64_t handoffs = 0;
+  // Self-collision: the model's collision pairs only. The gaze capsules are not the robot: an
+  // arm inside one is in the cameras' view, not in collision, and is measured apart.
   double min_distance_m = 0;        // +inf until a pair is evaluated
-  std::int64_t penetrations = 0;    // ticks with d < 0
+  std::int64_t penetrations = 0;    // ticks with a robot pair at d < 0
+  double min_gaze_clearance_m = 0;  // closest arm to a gaze capsule while on; +inf if never on
   std::int64_t invalid_steps = 0;   // Step() statuses other than ok
   std::int64_t joint_limit_violations = 0;  // simulator position + velocity clamps
   std::int64_t occlusion_state_changes = 0; // gaze capsules switching on or off
@@ -99,6 +102,8 @@ class ClosedLoop {
   std::array<perception::TrackState, control::kNumHands> track_state_{};
   std::array<std::optional<Eigen::Vector3d>, control::kNumHands> p_W_true_{};
   std::array<bool, control::kNumHands> gaze_on_{};
+  control::CollisionReport self_report_;     // the robot's own pairs, every tick
+  control::CollisionReport virtual_report_;  // the added segments' pairs (gaze capsules)
   TargetHandoff last_;  // the latest hand-off, aged at every tick
   bool has_last_ = false;
   std::int64_t tick_ = -1;

@@ -24,8 +24,14 @@ struct DemoOptions {
   bool check_replay = true;  // and replay the main run
 };
 
-// Returns the exit code: 0 when the main run has no penetration, every target frame visible
-// and (when checked) a bit-identical replay.
+// Perception's accuracy bound on clean images (perception issue: tracking RMSE <= 0.2 % of
+// the depth); the demo renders without noise or blur.
+inline constexpr double kCleanTrackingRmseDepthRatio = 0.002;
+
+// Returns the exit code: 0 when the main run has no penetration, every target visible in every
+// perception frame (not hidden by the robot), tracking within kCleanTrackingRmseDepthRatio,
+// (when compared) lower visibility without occlusion avoidance, and (when checked) a
+// bit-identical replay. OUT/demo.json holds both sides and every check.
 int RunClosedLoopDemo(const DemoOptions& options, std::ostream& console);
 
 }  // namespace pointguard::app

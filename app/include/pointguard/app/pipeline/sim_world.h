@@ -20,13 +20,14 @@
 
 namespace pointguard::app {
 
-// What one rendered frame was. Invariant: hidden[i] == some eye saw target i kOccluded
-// (in view, but partly behind the robot's body).
+// What one rendered frame was. Invariant: hidden[i] == some eye saw target i kOccluded with a
+// positive occluder_fraction (in view, and part of its black square behind the robot's body).
 struct SimCapture {
   Eigen::Isometry3d X_WC0 = Eigen::Isometry3d::Identity();
   std::array<Eigen::Isometry3d, 2> X_WT;  // targets 0 (right hand's) and 1 (left hand's)
   std::array<bool, 2> hidden{};
   std::array<bool, 2> in_view{};          // both eyes see all four corners (occluded or not)
+  std::array<bool, 2> visible{};          // both eyes see all of the black square
 };
 
 class SimWorld {
