@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "pointguard/app/command.h"
+#include "pointguard/app/dds/cli_options.h"
 #include "pointguard/app/dds/control_node.h"
 #include "pointguard/app/runtime/stop_signal.h"
 
@@ -12,9 +13,10 @@ namespace {
 
 struct ControlNodeCommandOptions {
   pointguard::app::dds::ControlNodeOptions node;
-  std::string dds_config;
-  int domain = -1;
+  pointguard::app::dds::DdsCliOptions dds;
   std::vector<std::string> targets;
+  std::string lost_policy = "hold_last";
+  bool no_realtime = false;
 };
 
 // "ID:right" or "ID:left".
@@ -49,19 +51,28 @@ const bool kRegistered = pointguard::app::RegisterCommand(
                      "(default: any id)")
           ->delimiter(',');
       cmd.add_option("--max-age", opts->node.gate.max_age,
-                     "seconds after which a target is stale: its hand holds its last goal")
+                     "seconds after which a target is stale: its hand is lost and follows --lost-target")
           ->capture_default_str();
-      cmd.add_option("--domain", opts->domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)")
-          ->check(CLI::Range(0, 232));
-      cmd.add_option("--dds-config", opts->dds_config,
-                     "Cyclone DDS configuration (file, file:// URI or XML) instead of "
-                     "CYCLONEDDS_URI or the shipped loopback-only one");
+      cmd.add_option("--lost-target", opts->lost_policy,
+                     "what a hand does when its target is lost (perception died, tag out of view): "
+                     "hold_last keeps its last goal, return_to_rest brings it back to its rest posture")
+          ->check(CLI::IsMember({"hold_last", "return_to_rest"}))
+          ->capture_default_str();
+      cmd.add_option("--fifo-priority", opts->node.realtime.fifo_priority,
+                     "SCHED_FIFO priority of the control thread, when permitted")
+          ->check(CLI::Range(1, 99))
+          ->capture_default_str();
+      cmd.add_flag("--no-realtime", opts->no_realtime,
+                   "do not ask for SCHED_FIFO and mlockall (by default both are tried and the "
+                   "node says whether they were granted)");
+      pointguard::app::dds::AddDdsOptions(cmd, opts->dds);
       return [opts] {
         using namespace pointguard::app;
         for (const auto& target : opts->targets) opts->node.gate.targets.push_back(ParseTarget(target));
-        opts->node.config = dds::ResolveDomainConfig(opts->dds_config);
-        opts->node.domain_id = opts->domain >= 0 ? static_cast<std::uint32_t>(opts->domain)
-                                                 : dds::DomainIdFromEnvironment();
+        opts->node.lost_policy = pointguard::perception::ParseLostTargetPolicy(opts->lost_policy);
+        if (opts->no_realtime) opts->node.realtime.fifo = opts->node.realtime.lock_memory = false;
+        opts->node.config = opts->dds.Config();
+        opts->node.domain_id = opts->dds.DomainId();
         const ScopedStopHandlers stop_handlers;
         const dds::ControlNodeReport report = dds::RunControlNode(opts->node, stderr);
         dds::PrintControlNodeReport(report, stdout);

@@ -1,11 +1,9 @@
 // `pointguard monitor`: subscribes to the DDS topics and prints their rates and last values.
 #include <cstdio>
 #include <memory>
-#include <string>
-#include <vector>
 
 #include "pointguard/app/command.h"
-#include "pointguard/app/dds/domain.h"
+#include "pointguard/app/dds/cli_options.h"
 #include "pointguard/app/dds/monitor.h"
 #include "pointguard/app/runtime/stop_signal.h"
 
@@ -13,8 +11,7 @@ namespace {
 
 struct MonitorCommandOptions {
   pointguard::app::dds::MonitorOptions monitor;
-  std::string dds_config;
-  int domain = -1;
+  pointguard::app::dds::DdsCliOptions dds;
 };
 
 const bool kRegistered = pointguard::app::RegisterCommand(
@@ -29,16 +26,11 @@ const bool kRegistered = pointguard::app::RegisterCommand(
                      "topics to watch (default all): joint_states targets collision command "
                      "target_right target_left")
           ->delimiter(',');
-      cmd.add_option("--domain", opts->domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)")
-          ->check(CLI::Range(0, 232));
-      cmd.add_option("--dds-config", opts->dds_config,
-                     "Cyclone DDS configuration (file, file:// URI or XML) instead of "
-                     "CYCLONEDDS_URI or the shipped loopback-only one");
+      pointguard::app::dds::AddDdsOptions(cmd, opts->dds);
       return [opts] {
         using namespace pointguard::app;
-        opts->monitor.config = dds::ResolveDomainConfig(opts->dds_config);
-        opts->monitor.domain_id = opts->domain >= 0 ? static_cast<std::uint32_t>(opts->domain)
-                                                    : dds::DomainIdFromEnvironment();
+        opts->monitor.config = opts->dds.Config();
+        opts->monitor.domain_id = opts->dds.DomainId();
         const ScopedStopHandlers stop_handlers;
         dds::RunMonitor(opts->monitor, stdout);
         return 0;

@@ -26,3 +26,11 @@ pointguard_add_cli_test(dds_control_node_bounded COMMAND control-node --duration
   PASS_REGEX "control-node: ticks=[1-9][0-9]* .*invalid_steps=0")
 pointguard_add_cli_test(dds_perception_node_needs_a_dataset COMMAND perception-node
   --dataset ${PROJECT_BINARY_DIR}/no-such-dataset --domain 230 WILL_FAIL)
+# The control node's loop diagnostics and its lost-target policy flag; a perception node
+# needs exactly one source.
+pointguard_add_cli_test(dds_control_node_reports_its_loop COMMAND control-node --duration 0.5 --domain 229
+  --lost-target return_to_rest --model ${PROJECT_SOURCE_DIR}/robot_sim/models/humanoid.yaml
+  PASS_REGEX "lateness_p99=[0-9.]+ us.*control-node: realtime SCHED_FIFO 80: .*mlockall: .*control-node: lost_policy=return_to_rest")
+pointguard_add_cli_test(dds_control_node_rejects_an_unknown_policy COMMAND control-node --lost-target wander
+  --duration 0.1 --domain 229 WILL_FAIL)
+pointguard_add_cli_test(dds_perception_node_needs_one_source COMMAND perception-node --domain 229 WILL_FAIL)

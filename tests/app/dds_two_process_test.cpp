@@ -1,11 +1,6 @@
 // Two processes on loopback: this test publishes, a `pointguard monitor` child subscribes.
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <filesystem>
 #include <regex>
@@ -19,55 +14,7 @@
 namespace pointguard::app::dds {
 namespace {
 
-// A child process whose stdout this test reads; killed (by its PID only) if it outlives
-// the test's bound.
-class Child {
- public:
-  explicit Child(std::vector<std::string> argv) {
-    int fds[2];
-    if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
-    pid_ = fork();
-    if (pid_ == 0) {
-      dup2(fds[1], STDOUT_FILENO);
-      std::vector<char*> args;
-      for (auto& arg : argv) args.push_back(arg.data());
-      args.push_back(nullptr);
-      execv(args[0], args.data());
-      _exit(127);
-    }
-    close(fds[1]);
-    out_ = fds[0];
-  }
-  ~Child() {
-    if (pid_ > 0 && !exited_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    close(out_);
-  }
-  // Reads stdout to EOF and reaps the child, for at most `timeout`; -1 on timeout.
-  int Finish(std::chrono::seconds timeout, std::string* output) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    fcntl(out_, F_SETFL, O_NONBLOCK);
-    char buffer[4096];
-    for (;;) {
-      const ssize_t n = read(out_, buffer, sizeof buffer);
-      if (n > 0) output->append(buffer, static_cast<std::size_t>(n));
-      int status = 0;
-      if (n == 0 && waitpid(pid_, &status, WNOHANG) == pid_) {
-        exited_ = true;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      if (std::chrono::steady_clock::now() >= deadline) return -1;
-      if (n <= 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-  }
-
- private:
-  pid_t pid_ = -1;
-  int out_ = -1;
-  bool exited_ = false;
-};
+using testing::Child;
 
 TEST(DdsTwoProcess, MonitorInAnotherProcessReceivesJointStatesAndTargets) {
   const std::string binary = std::string(POINTGUARD_BINARY_DIR) + "/bin/pointguard";

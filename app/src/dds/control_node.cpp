@@ -2,16 +2,22 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <thread>
 
 #include "pointguard/app/dds/controller_samples.h"
+#include "pointguard/app/dds/lost_target.h"
+#include "pointguard/app/runtime/periodic_thread.h"
 #include "pointguard/app/runtime/stop_signal.h"
+#include "pointguard/app/spsc_queue.h"
 #include "pointguard/control/controller.h"
 #include "pointguard/robot_sim/kinematic_sim.h"
 #include "pointguard/robot_sim/robot_model_file.h"
+#include "pointguard/robot_sim/target_motion.h"
 
 namespace pointguard::app::dds {
 namespace {
@@ -41,6 +47,20 @@ control::Capsule HeldCapsule(const control::RobotModel& model, const control::Co
   return {tip.p_LP, tip.p_LP + length * direction, radius};
 }
 
+// What the control thread tells the main thread (which logs it).
+struct NodeEvent {
+  enum class Kind : std::uint8_t { kStarted, kLost, kResumed };
+  Kind kind = Kind::kStarted;
+  std::size_t hand = 0;  // kLost, kResumed: 0 right, 1 left
+};
+
+// The generator's posture (robot_sim::kGeneratePosture over the rest configuration).
+Eigen::VectorXd InitialPosture(const control::RobotModel& model) {
+  Eigen::VectorXd q = model.rest_configuration();
+  for (const auto& [joint, value] : robot_sim::kGeneratePosture) q[model.JointIndex(joint)] = value;
+  return q;
+}
+
 }  // namespace
 
 ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* log) {
@@ -53,6 +73,8 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
   const control::ControllerConfig config = control::ControllerConfig::FromModel(model);
   control::Controller controller(model, config);
   robot_sim::KinematicSim sim(model, config.dt);
+  sim.Reset(InitialPosture(model));
+  const LostTargetResponse lost_response(model, config, options.lost_policy);
 
   Participant participant(options.domain_id, options.config);
   StatePublisherConfig publisher_config;
@@ -61,13 +83,15 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
   publisher_config.publish_targets = false;  // the perception node owns them
   StatePublisher publisher(participant, std::move(publisher_config));
   InputSubscriber input(participant, options.gate);
-  std::fprintf(log, "control-node: %s, %d joints, domain %u, %s\n", model_path.c_str(),
-               model.num_joints(), options.domain_id, Describe(options.config).c_str());
+  std::fprintf(log, "control-node: %s, %d joints, domain %u, %s, lost targets: %s\n", model_path.c_str(),
+               model.num_joints(), options.domain_id, Describe(options.config).c_str(),
+               std::string(perception::LostTargetPolicyName(options.lost_policy)).c_str());
   std::fflush(log);
 
   ControlNodeReport report;
+  report.lost_policy = options.lost_policy;
   report.min_distance = std::numeric_limits<double>::infinity();
-  std::array<HandInput, 2> hands;
+  std::array<HandInput, control::kNumHands> hands;
   const auto max_age_ns = static_cast<std::int64_t>(options.gate.max_age * kNsPerS);
   const Eigen::VectorXd hold = Eigen::VectorXd::Zero(model.num_joints());
   JointStateSample joint_state;
@@ -98,18 +122,25 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
     }
     ++report.commands_applied;
   };
+  auto set_goal = [&](std::size_t h, const Eigen::Vector3d& p_WT) {
+    HandInput& hand = hands[h];
+    if (hand.has_goal && p_WT == hand.goal) return;
+    controller.SetTarget(control::kHands[h], p_WT);
+    hand.has_goal = true;
+    hand.goal = p_WT;
+  };
 
-  using SteadyClock = std::chrono::steady_clock;
-  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(config.dt * kNsPerS));
-  const auto start = SteadyClock::now();
-  const auto end = start + std::chrono::duration_cast<SteadyClock::duration>(
-                               std::chrono::duration<double>(options.duration));
-  auto deadline = start;
-  while (!StopRequested() && (options.duration <= 0.0 || deadline < end)) {
-    std::this_thread::sleep_until(deadline);
-    if (SteadyClock::now() - deadline > period) ++report.missed_deadlines;
+  // The control thread: everything in it is allocation-free and non-blocking; its events
+  // reach the log through `events`.
+  SpscQueue<NodeEvent> events(64);
+  std::atomic<bool> done{false};
+  const std::int64_t max_ticks =
+      options.duration > 0.0 ? std::max<std::int64_t>(1, std::llround(options.duration / config.dt)) : -1;
+  LoopOptions loop_options;
+  loop_options.period_ns = std::llround(config.dt * kNsPerS);
+  PeriodicThread control_thread(loop_options, options.realtime, [&](const TickInfo& tick) {
+    if (tick.tick == 0) events.TryPush({NodeEvent::Kind::kStarted, 0});
     const std::int64_t now_ns = WallClockNs();
-
     while (input.TryPopTargets(&frame)) {
       for (std::uint32_t i = 0; i < frame.count; ++i) {
         const TargetSample& target = frame.targets[i];
@@ -130,23 +161,20 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
       if (hand.has_target && !fresh && !hand.lost) {
         hand.lost = true;
         ++report.lost_events;
-        std::fprintf(log, "control-node: %s target lost (no fresh target for %.2f s): holding\n",
-                     h == 0 ? "right" : "left", options.gate.max_age);
-        std::fflush(log);
+        events.TryPush({NodeEvent::Kind::kLost, h});
+        if (!hand.has_manual) {
+          if (const Eigen::Vector3d* goal = lost_response.GoalWhenLost(control::kHands[h])) set_goal(h, *goal);
+        }
       } else if (fresh && hand.lost) {
         hand.lost = false;
         ++report.resumed_events;
-        std::fprintf(log, "control-node: %s target back: resuming\n", h == 0 ? "right" : "left");
-        std::fflush(log);
+        events.TryPush({NodeEvent::Kind::kResumed, h});
       }
-      // Lost: the goal stays (hold_last). Manual targets win over perception.
-      const bool has_goal = hand.has_manual || fresh;
-      if (!has_goal) continue;
-      const Eigen::Vector3d p_WT = X_WB * (hand.has_manual ? hand.p_BT_manual : hand.p_BT);
-      if (!hand.has_goal || p_WT != hand.goal) {
-        controller.SetTarget(h == 0 ? control::Hand::kRight : control::Hand::kLeft, p_WT);
-        hand.has_goal = true;
-        hand.goal = p_WT;
+      // Manual targets win over perception; a lost hand keeps what the policy gave it.
+      if (hand.has_manual) {
+        set_goal(h, X_WB * hand.p_BT_manual);
+      } else if (fresh) {
+        set_goal(h, X_WB * hand.p_BT);
       }
     }
 
@@ -164,19 +192,59 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
     FillCollisionStatus(result, controller.kinematics().X_BW(), stamp_ns, &collision);
     publisher.PushCollisionStatus(collision);
     ++report.ticks;
-    deadline += period;
+    const bool keep_going = max_ticks < 0 || report.ticks < max_ticks;
+    if (!keep_going) done.store(true, std::memory_order_release);
+    return keep_going;
+  });
+
+  // The main thread logs what the control thread reports, until the run ends.
+  auto drain = [&] {
+    NodeEvent event;
+    while (events.TryPop(&event)) {
+      const char* hand = event.hand == 0 ? "right" : "left";
+      switch (event.kind) {
+        case NodeEvent::Kind::kStarted:  // the pop orders this read after the thread's set-up
+          std::fprintf(log, "control-node: control thread at %.0f Hz, %s\n", 1.0 / config.dt,
+                       control_thread.realtime().Describe().c_str());
+          break;
+        case NodeEvent::Kind::kLost:
+          std::fprintf(log, "control-node: %s target lost (no fresh target for %.2f s): %s\n", hand,
+                       options.gate.max_age,
+                       options.lost_policy == perception::LostTargetPolicy::kHoldLast ? "holding its last goal"
+                                                                                      : "returning to rest");
+          break;
+        case NodeEvent::Kind::kResumed: std::fprintf(log, "control-node: %s target back: resuming\n", hand); break;
+      }
+      std::fflush(log);
+    }
+  };
+  while (!done.load(std::memory_order_acquire) && !StopRequested()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    drain();
   }
+  control_thread.Join();
+  drain();
   publisher.Flush(1'000'000'000);
+  report.loop = control_thread.stats();
+  report.realtime = control_thread.realtime();
   report.input = input.stats();
   report.published = publisher.stats();
   return report;
 }
 
 void PrintControlNodeReport(const ControlNodeReport& report, std::FILE* out) {
-  std::fprintf(out, "control-node: ticks=%lld missed_deadlines=%lld invalid_steps=%lld min_distance=%.4f m\n",
-               static_cast<long long>(report.ticks), static_cast<long long>(report.missed_deadlines),
+  std::fprintf(out, "control-node: ticks=%lld deadline_misses=%lld invalid_steps=%lld min_distance=%.4f m\n",
+               static_cast<long long>(report.ticks), static_cast<long long>(report.loop.deadline_misses),
                static_cast<long long>(report.invalid_steps), report.min_distance);
-  std::fprintf(out, "control-node: lost_events=%lld resumed_events=%lld commands_applied=%lld\n",
+  const LatencyStats& late = report.loop.lateness;
+  std::fprintf(out,
+               "control-node: loop skipped_periods=%lld lateness_median=%.1f us lateness_p99=%.1f us "
+               "lateness_max=%.1f us\n",
+               static_cast<long long>(report.loop.skipped_periods), 1e-3 * static_cast<double>(late.median_ns()),
+               1e-3 * static_cast<double>(late.p99_ns()), 1e-3 * static_cast<double>(late.max_ns()));
+  std::fprintf(out, "control-node: realtime %s\n", report.realtime.Describe().c_str());
+  std::fprintf(out, "control-node: lost_policy=%s lost_events=%lld resumed_events=%lld commands_applied=%lld\n",
+               std::string(perception::LostTargetPolicyName(report.lost_policy)).c_str(),
                static_cast<long long>(report.lost_events), static_cast<long long>(report.resumed_events),
                static_cast<long long>(report.commands_applied));
   auto counters = [&](const char* what, const GateCounters& c) {

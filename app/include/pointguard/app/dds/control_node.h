@@ -1,16 +1,23 @@
 #pragma once
 // `pointguard control-node`: the control half of the two-process deployment.
 //
-// Runs the 200 Hz collision-avoiding controller on the simulated robot (KinematicSim), in
-// real time on the steady clock. Targets and Commands arrive over DDS through the input
-// gate (InputSubscriber); the state leaves through the StatePublisher: rt/joint_states
-// (every joint of the model) and rt/pointguard/collision, every tick.
+// Runs the 200 Hz collision-avoiding controller on the simulated robot (KinematicSim) in a
+// PeriodicThread: absolute deadlines on CLOCK_MONOTONIC (clock_nanosleep TIMER_ABSTIME),
+// SCHED_FIFO and mlockall when the process may have them (the report says what was granted
+// and why not), deadline misses and wake-up lateness counted. Targets and Commands arrive
+// over DDS through the input gate (InputSubscriber); the state leaves through the
+// StatePublisher: rt/joint_states (every joint of the model) and rt/pointguard/collision,
+// every tick. The control thread never blocks, allocates or does I/O: its events (lost,
+// resumed) go through a lock-free queue to the main thread, which logs them.
 //
-// A hand whose target has not been refreshed for the gate's max_age (perception died, the
-// tag left the view) is lost: the controller holds its last goal (the tracker's hold_last
-// policy) and resumes as soon as fresh targets arrive. With no target at all it holds the
-// initial posture. A manual target (Command SET_MANUAL_TARGET) overrides perception for its
-// hand until CLEAR_MANUAL_TARGET. The heel stays at rest, so B coincides with W.
+// The robot starts in the generator's posture (robot_sim::kGeneratePosture: the rest
+// configuration with the head tilted down at the workspace, so simulated head cameras see
+// the targets) and holds it until a target arrives. A hand whose target has not been
+// refreshed for the gate's max_age (perception died, the tag left the view) is lost and
+// follows the lost-target policy (LostTargetResponse: hold_last by default, or
+// return_to_rest); it resumes as soon as fresh targets arrive. A manual target (Command
+// SET_MANUAL_TARGET) overrides perception for its hand until CLEAR_MANUAL_TARGET. The heel
+// stays at rest, so B coincides with W.
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -19,6 +26,9 @@
 #include "pointguard/app/dds/input_subscriber.h"
 #include "pointguard/app/dds/state_publisher.h"
 #include "pointguard/app/dds/target_gate.h"
+#include "pointguard/app/runtime/periodic_loop.h"
+#include "pointguard/app/runtime/realtime.h"
+#include "pointguard/perception/tracker.h"
 
 namespace pointguard::app::dds {
 
@@ -28,18 +38,22 @@ struct ControlNodeOptions {
   std::filesystem::path model;  // robot model YAML; empty: robot_sim/models/humanoid.yaml
   double duration = 0.0;        // [s]; 0 runs until SIGINT/SIGTERM
   TargetGateConfig gate;
+  perception::LostTargetPolicy lost_policy = perception::LostTargetPolicy::kHoldLast;
+  RealtimeOptions realtime;     // SCHED_FIFO and mlockall of the control thread, when permitted
 };
 
-// What a run did. Invariant: ticks == published.joint_states_written + dropped joint states
-// (+ write errors) once the publisher has flushed.
+// What a run did. Invariants: ticks == loop.ticks; ticks == published.joint_states_written +
+// dropped joint states (+ write errors) once the publisher has flushed.
 struct ControlNodeReport {
   std::int64_t ticks = 0;
-  std::int64_t missed_deadlines = 0;  // ticks that started later than one period late
   std::int64_t lost_events = 0;       // a hand's target went stale
   std::int64_t resumed_events = 0;    // a lost hand got a fresh target again
   std::int64_t commands_applied = 0;
   std::int64_t invalid_steps = 0;     // Step() statuses other than ok
   double min_distance = 0.0;          // [m] smallest closest-pair distance of the run
+  perception::LostTargetPolicy lost_policy = perception::LostTargetPolicy::kHoldLast;
+  LoopStats loop;                     // deadline misses, wake-up lateness
+  RealtimeReport realtime;            // what SCHED_FIFO / mlockall were granted
   InputSubscriberStats input;
   StatePublisherStats published;
 };

@@ -1,0 +1,43 @@
+#pragma once
+// What a controller does with a hand whose target is lost: perception::LostTargetPolicy,
+// for every loop that feeds a controller from perception (the control node here; the
+// in-process ClosedLoop follows the same rule).
+//
+//   hold_last       the hand keeps its last goal (the default: a vision drop-out then moves
+//                   nothing the operator did not see move);
+//   return_to_rest  the hand's goal becomes its tip at the model's rest configuration.
+//
+// Either way the goal changes only on the lost event and again when a fresh target comes.
+#include <array>
+
+#include <Eigen/Core>
+
+#include "pointguard/control/controller.h"
+#include "pointguard/control/robot_model.h"
+#include "pointguard/perception/tracker.h"
+
+namespace pointguard::app::dds {
+
+class LostTargetResponse {
+ public:
+  // Computes both hand tips (config.right_tip / left_tip) at the model's rest configuration,
+  // in W with the heel where the rest configuration puts it.
+  LostTargetResponse(const control::RobotModel& model, const control::ControllerConfig& config,
+                     perception::LostTargetPolicy policy);
+
+  perception::LostTargetPolicy policy() const { return policy_; }
+  // The goal in W a lost hand is sent to, or nullptr to keep its current goal (hold_last).
+  const Eigen::Vector3d* GoalWhenLost(control::Hand hand) const {
+    return policy_ == perception::LostTargetPolicy::kReturnToRest
+               ? &p_W_rest_[static_cast<std::size_t>(hand)]
+               : nullptr;
+  }
+  // The hand tip at the rest configuration [m, W].
+  const Eigen::Vector3d& p_W_rest(control::Hand hand) const { return p_W_rest_[static_cast<std::size_t>(hand)]; }
+
+ private:
+  perception::LostTargetPolicy policy_;
+  std::array<Eigen::Vector3d, control::kNumHands> p_W_rest_;  // right, left
+};
+
+}  // namespace pointguard::app::dds
