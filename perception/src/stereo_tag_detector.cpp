@@ -74,7 +74,8 @@ StereoTagDetector::StereoTagDetector(const calibration::StereoRig& rig,
       targets_(targets),
       settings_(settings),
       detectors_{calibration::AprilTagDetector(WithFamily(settings.detector, targets.tag_family)),
-                 calibration::AprilTagDetector(WithFamily(settings.detector, targets.tag_family))} {
+                 calibration::AprilTagDetector(WithFamily(settings.detector, targets.tag_family))},
+      undistorted_{UndistortedPixelMap(rig.cam0), UndistortedPixelMap(rig.cam1)} {
   ValidateStereoTagDetectorSettings(settings_);
   settings_.detector.family = targets.tag_family;
   if (!(targets_.tag_size_m > 0)) {
@@ -90,11 +91,21 @@ StereoTagDetector::StereoTagDetector(const calibration::StereoRig& rig,
 }
 
 StereoDetection StereoTagDetector::Detect(const datasets::StereoFrame& frame) {
-  return Detect(frame, {std::span<const cv::Rect>(), std::span<const cv::Rect>()});
+  return Detect(frame, std::array<std::span<const SearchWindow>, 2>{});
 }
 
 StereoDetection StereoTagDetector::Detect(const datasets::StereoFrame& frame,
                                           const std::array<std::span<const cv::Rect>, 2>& windows) {
+  std::array<std::vector<SearchWindow>, 2> search;
+  for (std::size_t e = 0; e < 2; ++e) {
+    for (const cv::Rect& rect : windows[e]) search[e].push_back({rect, 0.0f});
+  }
+  return Detect(frame, {std::span<const SearchWindow>(search[0]),
+                        std::span<const SearchWindow>(search[1])});
+}
+
+StereoDetection StereoTagDetector::Detect(const datasets::StereoFrame& frame,
+                                          const std::array<std::span<const SearchWindow>, 2>& windows) {
   StereoDetection result;
   result.t_ns = frame.t_ns;
   result.index = frame.index;
@@ -105,11 +116,21 @@ StereoDetection StereoTagDetector::Detect(const datasets::StereoFrame& frame,
   return result;
 }
 
-void StereoTagDetector::DetectEye(int eye, const cv::Mat& image, std::span<const cv::Rect> windows,
+calibration::AprilTagDetector& StereoTagDetector::DetectorFor(int eye, float quad_decimate) {
+  const std::size_t e = static_cast<std::size_t>(eye);
+  if (quad_decimate <= 0 || quad_decimate == settings_.detector.quad_decimate) return detectors_[e];
+  for (auto& [decimate, detector] : decimated_[e]) {
+    if (decimate == quad_decimate) return detector;
+  }
+  calibration::AprilTagDetectorSettings settings = settings_.detector;
+  settings.quad_decimate = quad_decimate;
+  return decimated_[e].emplace_back(quad_decimate, calibration::AprilTagDetector(settings)).second;
+}
+
+void StereoTagDetector::DetectEye(int eye, const cv::Mat& image, std::span<const SearchWindow> windows,
                                   bool full, std::vector<EyeDetection>& out,
                                   StereoDetection& result) {
   out.clear();
-  const calibration::CameraModel& camera = eye == 0 ? rig_.cam0 : rig_.cam1;
   auto accept = [&](const calibration::TagDetection& det) {
     if (targets_.Find(det.id) == nullptr) {
       ++result.ignored_detections;
@@ -119,19 +140,32 @@ void StereoTagDetector::DetectEye(int eye, const cv::Mat& image, std::span<const
       ++result.weak_detections;
       return;
     }
-    // Overlapping windows can find the same tag twice.
-    for (const EyeDetection& seen : out) {
-      if (seen.id == det.id && (seen.px[0] - det.corners_px[0]).norm() < 3.0) return;
+    const RefinedCorners refined = RefineTagCorners(image, undistorted_[static_cast<std::size_t>(eye)],
+                                                    det.corners_px, cells_across_border_,
+                                                    settings_.refinement);
+    const EyeDetection found{det.id, refined.px, refined.xy, refined.refined_edges, refined.edge_rms};
+    // Overlapping windows can find the same tag twice, once with a worse quad (a window's
+    // edge cuts its neighbourhood): keep the one whose edges refined, and fitted best.
+    for (EyeDetection& seen : out) {
+      if (seen.id != det.id || (seen.px[0] - refined.px[0]).norm() > 3.0) continue;
+      if (found.refined_edges > seen.refined_edges ||
+          (found.refined_edges == seen.refined_edges && found.edge_rms < seen.edge_rms)) {
+        seen = found;
+      }
+      return;
     }
-    const RefinedCorners refined =
-        RefineTagCorners(image, camera, det.corners_px, cells_across_border_, settings_.refinement);
-    out.push_back({det.id, refined.px, refined.xy});
+    out.push_back(found);
   };
   if (full) {
-    for (const calibration::TagDetection& det : detectors_[eye].Detect(image)) accept(det);
+    for (const calibration::TagDetection& det : detectors_[static_cast<std::size_t>(eye)].Detect(image)) {
+      accept(det);
+    }
   } else {
-    for (const cv::Rect& window : windows) {
-      for (const calibration::TagDetection& det : detectors_[eye].Detect(image, window)) accept(det);
+    for (const SearchWindow& window : windows) {
+      for (const calibration::TagDetection& det :
+           DetectorFor(eye, window.quad_decimate).Detect(image, window.rect)) {
+        accept(det);
+      }
     }
   }
 }

@@ -105,5 +105,43 @@ TEST(CornerRefinement, DisabledOrTinyTagsKeepTheDetectorCorners) {
   EXPECT_EQ(RefineTagCorners(image, camera, corners, 8, off).refined_edges, 0);
 }
 
+TEST(UndistortedPixelMap, MatchesTheCameraUndistortionEverywhere) {
+  const calibration::CameraModel camera = Camera(-0.28, 0.07);
+  UndistortedPixelMap map(camera);
+  double worst_px = 0;
+  for (int y = 0; y < camera.height_px; y += 7) {
+    for (int x = 0; x < camera.width_px; x += 5) {
+      const Eigen::Vector2d direct = camera.PixelToNormalized(Eigen::Vector2d(x, y));
+      worst_px = std::max(worst_px, (map.At(x, y) - direct).norm() * camera.fu);
+    }
+  }
+  EXPECT_LT(worst_px, 1e-4) << "float storage must stay far below corner noise";
+  // The image corner, the last tile's last pixel.
+  EXPECT_LT((map.At(camera.width_px - 1, camera.height_px - 1) -
+             camera.PixelToNormalized(Eigen::Vector2d(camera.width_px - 1, camera.height_px - 1)))
+                    .norm() * camera.fu,
+            1e-4);
+}
+
+TEST(CornerRefinement, PixelMapGivesTheDirectUndistortionsCorners) {
+  const calibration::CameraModel camera = Camera(-0.28, 0.07);
+  const calibration::TagFamily family("tag36h11");
+  testing::TagImageSettings look;
+  look.noise_sigma = 2;
+  look.blur_sigma_px = 0.5;
+  const Eigen::Isometry3d X_CT = Pose(0.25, -0.15, 0.9, -0.4, 0.2, 0.7);
+  const cv::Mat image = testing::RenderTag(camera, X_CT, family, 5, 0.1, look);
+  calibration::AprilTagDetector detector;
+  const auto detections = detector.Detect(image);
+  ASSERT_EQ(detections.size(), 1u);
+  UndistortedPixelMap map(camera);
+  const RefinedCorners direct = RefineTagCorners(image, camera, detections[0].corners_px, 8);
+  const RefinedCorners cached = RefineTagCorners(image, map, detections[0].corners_px, 8);
+  EXPECT_EQ(cached.refined_edges, 4);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_LT((cached.px[k] - direct.px[k]).norm(), 2e-3) << "corner " << k;
+  }
+}
+
 }  // namespace
 }  // namespace pointguard::perception

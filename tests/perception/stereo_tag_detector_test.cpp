@@ -287,5 +287,31 @@ TEST(StereoTagDetector, WindowsFindTheSameTagAsTheFullFrame) {
   EXPECT_LT((s->p_BT - full.p_BT).norm(), 2e-4) << "window and full frame must agree";
 }
 
+TEST(StereoTagDetector, CoarselyDecimatedWindowsGiveTheFullFrameSighting) {
+  OneFrame f = Render(Ahead(-0.05, 0.55));
+  StereoTagDetector detector(f.c.rig, Targets(f.c));
+  const StereoDetection full_detection = detector.Detect(f.frame);
+  ASSERT_NE(full_detection.Find(0), nullptr);
+  const TagSighting full = *full_detection.Find(0);
+  ASSERT_EQ(full.status, SightingStatus::kTriangulated);
+  for (const float decimate : {3.0f, 4.0f}) {
+    std::array<std::vector<SearchWindow>, 2> windows;
+    for (int e = 0; e < 2; ++e) {
+      cv::Rect box = cv::boundingRect(std::vector<cv::Point2f>{
+          cv::Point2f(full.corners_px[e][0].x(), full.corners_px[e][0].y()),
+          cv::Point2f(full.corners_px[e][2].x(), full.corners_px[e][2].y())});
+      box -= cv::Point(32, 32);
+      box += cv::Size(64, 64);
+      windows[e].push_back({box, decimate});
+    }
+    const StereoDetection roi = detector.Detect(f.frame, {windows[0], windows[1]});
+    const TagSighting* s = roi.Find(0);
+    ASSERT_NE(s, nullptr) << "decimation " << decimate;
+    ASSERT_EQ(s->status, SightingStatus::kTriangulated) << "decimation " << decimate;
+    // The refined corners do not depend on where libapriltag's quad started them.
+    EXPECT_LT((s->p_BT - full.p_BT).norm(), 2e-4) << "decimation " << decimate;
+  }
+}
+
 }  // namespace
 }  // namespace pointguard::perception

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <span>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -77,6 +78,12 @@ struct StereoDetection {
   const TagSighting* Find(int id) const;
 };
 
+// A window of one eye's image to search, and libapriltag's quad decimation there.
+struct SearchWindow {
+  cv::Rect rect;            // [px], clipped to the image
+  float quad_decimate = 0;  // 0: the detector settings' own
+};
+
 class StereoTagDetector {
  public:
   // Throws std::invalid_argument on invalid settings or a targets0 family libapriltag lacks.
@@ -88,6 +95,10 @@ class StereoTagDetector {
   // Searches only `windows[e]` in eye e (clipped to the image).
   StereoDetection Detect(const datasets::StereoFrame& frame,
                          const std::array<std::span<const cv::Rect>, 2>& windows);
+  // The same, each window with its own decimation (a near tag is found as surely, and several
+  // times faster, in an image decimated more than the detector's default).
+  StereoDetection Detect(const datasets::StereoFrame& frame,
+                         const std::array<std::span<const SearchWindow>, 2>& windows);
 
   const calibration::StereoRig& rig() const { return rig_; }
   const datasets::TargetsDescription& targets() const { return targets_; }
@@ -100,9 +111,12 @@ class StereoTagDetector {
     int id;
     Corners2d px;  // refined, distorted
     Corners2d xy;  // refined, undistorted normalised
+    int refined_edges;
+    double edge_rms;  // [grey levels]
   };
-  void DetectEye(int eye, const cv::Mat& image, std::span<const cv::Rect> windows, bool full,
+  void DetectEye(int eye, const cv::Mat& image, std::span<const SearchWindow> windows, bool full,
                  std::vector<EyeDetection>& out, StereoDetection& result);
+  calibration::AprilTagDetector& DetectorFor(int eye, float quad_decimate);
   void Match(StereoDetection& result) const;
   double EpipolarErrorPx(const Corners2d& xy0, const Corners2d& xy1) const;
 
@@ -110,6 +124,9 @@ class StereoTagDetector {
   datasets::TargetsDescription targets_;
   StereoTagDetectorSettings settings_;
   std::array<calibration::AprilTagDetector, 2> detectors_;
+  // Detectors of other decimations, per eye, made when a window first asks for one.
+  std::array<std::vector<std::pair<float, calibration::AprilTagDetector>>, 2> decimated_;
+  std::array<UndistortedPixelMap, 2> undistorted_;  // per eye, for the corner refinement
   Eigen::Isometry3d X_C0C1_, X_C1C0_;
   Eigen::Matrix3d E_;  // essential matrix: xy1^T E xy0 = 0
   int cells_across_border_ = 8, cells_total_ = 10;

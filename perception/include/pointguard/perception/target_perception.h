@@ -5,7 +5,8 @@
 // ROI mode: while every target is tracking, each eye is searched only in a window around
 // where the target's tag card projects at the frame time (tracker prediction, last seen
 // orientation, 3-sigma position uncertainty, a pixel margin), aligned to libapriltag's
-// threshold tiles. The whole frame is searched every `full_frame_every` frames and whenever
+// threshold tiles, and searched at the coarsest quad decimation that still leaves every tag
+// cell min_cell_px_decimated pixels (never finer than the detector's own). The whole frame is searched every `full_frame_every` frames and whenever
 // a target is not tracking (coasting or lost), so a lost target is found again wherever it is.
 #include <array>
 #include <cstdint>
@@ -25,6 +26,11 @@ struct TargetPerceptionSettings {
   bool roi_tracking = true;
   int full_frame_every = 10;  // frames between forced full-frame searches (1 = always full)
   double roi_margin_px = 12;  // added on every side of the predicted card [px]
+  // ROI windows decimate up to max_roi_decimate while the predicted tag keeps this many
+  // decimated pixels per cell (libapriltag segments a sharp or blurred border reliably
+  // down to about 1.5; the rendered heavy-noise random walk loses tags at 1.44).
+  double min_cell_px_decimated = 1.8;  // [px]
+  int max_roi_decimate = 4;
 };
 
 void ValidateTargetPerceptionSettings(const TargetPerceptionSettings& settings);
@@ -36,7 +42,7 @@ struct PerceptionFrame {
   StereoDetection detection;
   std::vector<TrackedTarget> targets;
   UpdateStatus update = UpdateStatus::kOk;
-  std::array<std::vector<cv::Rect>, 2> windows;  // searched windows (empty: full frame)
+  std::array<std::vector<SearchWindow>, 2> windows;  // searched windows (empty: full frame)
 };
 
 class TargetPerception {
