@@ -19,6 +19,7 @@ struct RunCommandOptions {
   std::string occlusion;  // "", "on", "off"
   bool walk = false;
   bool no_video = false;
+  std::string video_codec = "h264";
   bool no_plots = false;
   double duration = 0;
 };
@@ -40,6 +41,7 @@ int RunCommand(RunCommandOptions o) {
   if (o.walk) o.run.walk = true;
   if (o.duration > 0) o.run.duration_s = o.duration;
   o.run.video = !o.no_video;
+  app::ParseVideoCodec(o.video_codec, o.run.video_codec);  // CLI11 checked the name
   o.run.plots = !o.no_plots;
   const app::ScopedStopHandlers stop_handlers;
   const nlohmann::json summary = app::RunPipeline(o.run, std::cout);
@@ -73,6 +75,10 @@ const bool kRegistered = app::RegisterCommand(
           ->check(CLI::IsMember({"on", "off"}));
       cmd.add_flag("--walk", o->walk, "sim: walk 0.4 m towards the targets while pointing");
       cmd.add_flag("--no-video", o->no_video, "do not write stereo.mp4");
+      cmd.add_option("--video-codec", o->video_codec,
+                     "stereo.mp4's codec: h264 (plays everywhere, ~35 ms CPU a frame) or mpeg4 (desktop players, ~2.5 ms)")
+          ->check(CLI::IsMember({"h264", "mpeg4"}))
+          ->capture_default_str();
       cmd.add_flag("--no-plots", o->no_plots, "do not draw the PNG plots");
       return [o] { return RunCommand(*o); };
     });

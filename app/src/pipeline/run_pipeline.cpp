@@ -170,7 +170,8 @@ class Recorder {
       const calibration::StereoRig& rig = s.perception->rig();
       const double fps = rig.rate_hz > 0 ? rig.rate_hz : 10.0;
       video_ = std::make_unique<Mp4Writer>(out + "/stereo.mp4", fps,
-                                           cv::Size(rig.cam0.width_px + rig.cam1.width_px, std::max(rig.cam0.height_px, rig.cam1.height_px)));
+                                           cv::Size(rig.cam0.width_px + rig.cam1.width_px, std::max(rig.cam0.height_px, rig.cam1.height_px)),
+                                           s.options.video_codec);
     }
   }
 

@@ -2,12 +2,26 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
 namespace pointguard::app {
 
-Mp4Writer::Mp4Writer(const std::string& path, double fps, cv::Size frame_size)
+const char* VideoCodecName(VideoCodec codec) { return codec == VideoCodec::kMpeg4 ? "mpeg4" : "h264"; }
+
+bool ParseVideoCodec(const std::string& text, VideoCodec& codec) {
+  if (text == "h264") {
+    codec = VideoCodec::kH264;
+  } else if (text == "mpeg4") {
+    codec = VideoCodec::kMpeg4;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+Mp4Writer::Mp4Writer(const std::string& path, double fps, cv::Size frame_size, VideoCodec codec)
     : path_(path), size_(frame_size) {
   if (!(fps > 0.0) || frame_size.width <= 0 || frame_size.height <= 0) {
     throw std::runtime_error(path + ": video fps " + std::to_string(fps) + " and size " +
@@ -15,19 +29,22 @@ Mp4Writer::Mp4Writer(const std::string& path, double fps, cv::Size frame_size)
                              std::to_string(frame_size.height) + " must be positive");
   }
   // H.264 plays everywhere (browsers, GitHub); MPEG-4 part 2 is the encoder FFmpeg always has.
-  for (const char* codec : {"avc1", "mp4v"}) {
+  const std::vector<const char*> fourccs =
+      codec == VideoCodec::kH264 ? std::vector<const char*>{"avc1", "mp4v"} : std::vector<const char*>{"mp4v"};
+  for (const char* fourcc : fourccs) {
     try {
-      writer_.open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]),
+      writer_.open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc(fourcc[0], fourcc[1], fourcc[2], fourcc[3]),
                    fps, frame_size, true);
     } catch (const cv::Exception&) {
       writer_.release();
     }
     if (writer_.isOpened()) {
-      codec_ = codec;
+      codec_ = fourcc;
       return;
     }
   }
-  throw std::runtime_error(path + ": cannot open an MP4 writer (OpenCV FFmpeg backend, avc1 or mp4v)");
+  throw std::runtime_error(path + ": cannot open an MP4 writer (OpenCV FFmpeg backend, " +
+                           (codec == VideoCodec::kH264 ? "avc1 or mp4v)" : "mp4v)"));
 }
 
 Mp4Writer::~Mp4Writer() { Close(); }

@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pointguard/app/pipeline/run_config.h"
+#include "pointguard/app/record/video_writer.h"
 
 namespace pointguard::app {
 
@@ -45,6 +46,7 @@ struct RunOptions {
   std::optional<bool> occlusion_avoidance;   // overrides sim.occlusion_avoidance
   std::optional<bool> walk;                  // overrides sim.walk
   bool video = true;
+  VideoCodec video_codec = VideoCodec::kH264;  // record/video_writer.h: H.264 or the cheap MPEG-4
   bool plots = true;
   // Replay: re-run the controller from a recorded inputs.csv instead of perception.
   std::string replay_inputs;

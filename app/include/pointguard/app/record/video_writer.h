@@ -16,12 +16,20 @@
 
 namespace pointguard::app {
 
+// The codec of a run's video. H.264 plays everywhere (browsers, GitHub) but OpenCV drives
+// libx264 at its default preset: about 35 ms of CPU per 1280x480 frame, three times the rest
+// of a dataset run. MPEG-4 part 2 costs about 2.5 ms a frame and plays in every desktop player
+// (VLC, mpv, ffplay) but not in browsers.
+enum class VideoCodec { kH264, kMpeg4 };
+const char* VideoCodecName(VideoCodec codec);                   // "h264" | "mpeg4"
+bool ParseVideoCodec(const std::string& text, VideoCodec& codec);  // false for anything else
+
 class Mp4Writer {
  public:
-  // Opens `path` with the 'avc1' (H.264) codec when FFmpeg has an encoder for it, else
-  // 'mp4v' (MPEG-4 part 2). Throws std::runtime_error naming the path when neither opens or
-  // the size or rate is invalid.
-  Mp4Writer(const std::string& path, double fps, cv::Size frame_size);
+  // Opens `path` with `codec` ('avc1' or 'mp4v'); H.264 falls back to 'mp4v' when FFmpeg has
+  // no H.264 encoder. Throws std::runtime_error naming the path when nothing opens or the size
+  // or rate is invalid.
+  Mp4Writer(const std::string& path, double fps, cv::Size frame_size, VideoCodec codec = VideoCodec::kH264);
   ~Mp4Writer();
   Mp4Writer(const Mp4Writer&) = delete;
   Mp4Writer& operator=(const Mp4Writer&) = delete;
