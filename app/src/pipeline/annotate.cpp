@@ -32,37 +32,45 @@ cv::Mat AnnotateStereoFrame(const control::RobotModel& model, const AnnotationIn
   const Eigen::Isometry3d X_WC1 = result.X_WC0 * in.rig->X_C0C1();
   const std::array<Eigen::Isometry3d, 2> X_CW = {result.X_WC0.inverse(), X_WC1.inverse()};
   const std::array<const calibration::CameraModel*, 2> cameras = {&in.rig->cam0, &in.rig->cam1};
-  const std::array<cv::Point2d, 2> offsets = {cv::Point2d(0, 0), RightImageOffset(in.frame->left)};
+  // Each eye draws into its own half only (OpenCV clips to a sub-image), so a capsule or gaze
+  // line leaving one eye's view never spills into the other's.
+  const cv::Point2d right_offset = RightImageOffset(in.frame->left);
+  const std::array<cv::Rect, 2> halves = {cv::Rect(0, 0, in.frame->left.cols, image.rows),
+                                          cv::Rect(static_cast<int>(right_offset.x), 0,
+                                                   image.cols - static_cast<int>(right_offset.x), image.rows)};
+  const cv::Point2d offset(0, 0);
   const Eigen::Vector3d p_W_camera = 0.5 * (result.X_WC0.translation() + X_WC1.translation());
 
   // The robot's capsules and spheres, as the controller models them (the head holds the cameras).
   const std::vector<robot_sim::Occluder> body = robot_sim::RobotOccluders(model, *in.robot);
   const Eigen::Isometry3d& X_WB = in.robot->X_WB();
   cv::Mat layer = image.clone();  // capsules are drawn translucent: the tags stay visible
-  std::vector<std::array<cv::Point2d, 2>> axes;
+  std::array<std::vector<std::array<cv::Point2d, 2>>, 2> axes;
   for (int e = 0; e < 2; ++e) {
+    cv::Mat eye_layer = layer(halves[e]);
     const double f = cameras[e]->fu;
     for (const robot_sim::Occluder& o : body) {
       const Eigen::Vector3d a = X_WB * o.p_BA, b = X_WB * o.p_BB;
-      const auto pa = ToPixel(*cameras[e], X_CW[e], a, offsets[e]);
-      const auto pb = ToPixel(*cameras[e], X_CW[e], b, offsets[e]);
+      const auto pa = ToPixel(*cameras[e], X_CW[e], a, offset);
+      const auto pb = ToPixel(*cameras[e], X_CW[e], b, offset);
       if (!pa || !pb) continue;
       const double depth = (X_CW[e] * (0.5 * (a + b))).z();
       const int thickness = std::max(1, static_cast<int>(std::lround(2 * o.radius * f / depth)));
-      cv::line(layer, *pa, *pb, kSkyBlue, thickness, cv::LINE_AA);
-      axes.push_back({*pa, *pb});
+      cv::line(eye_layer, *pa, *pb, kSkyBlue, thickness, cv::LINE_AA);
+      axes[e].push_back({*pa, *pb});
     }
   }
   cv::addWeighted(layer, 0.3, image, 0.7, 0, image);
-  for (const auto& axis : axes) DrawPolyline(image, {axis[0], axis[1]}, kSkyBlue, 1);
 
   for (int e = 0; e < 2; ++e) {
+    cv::Mat eye = image(halves[e]);
+    for (const auto& axis : axes[e]) DrawPolyline(eye, {axis[0], axis[1]}, kSkyBlue, 1);
     // Detections: the refined corners of every id this eye decoded.
     for (const perception::TagSighting& s : result.detection.sightings) {
       if (!s.seen[static_cast<std::size_t>(e)]) continue;
       std::vector<cv::Point2d> corners;
-      for (const Eigen::Vector2d& c : s.corners_px[static_cast<std::size_t>(e)]) corners.emplace_back(c.x() + offsets[e].x, c.y());
-      DrawPolyline(image, corners, kGreen, 2, true);
+      for (const Eigen::Vector2d& c : s.corners_px[static_cast<std::size_t>(e)]) corners.emplace_back(c.x(), c.y());
+      DrawPolyline(eye, corners, kGreen, 2, true);
     }
     // Tracked targets and the gaze lines to them.
     for (std::size_t h = 0; h < 2; ++h) {
@@ -72,12 +80,12 @@ cv::Mat AnnotateStereoFrame(const control::RobotModel& model, const AnnotationIn
       const Eigen::Vector3d p_W = result.handoff.X_WF * Eigen::Vector3d(track.x.head<3>());
       std::vector<cv::Point2d> line;
       for (int k = 1; k <= 16; ++k) {
-        const auto p = ToPixel(*cameras[e], X_CW[e], p_W_camera + (k / 16.0) * (p_W - p_W_camera), offsets[e]);
+        const auto p = ToPixel(*cameras[e], X_CW[e], p_W_camera + (k / 16.0) * (p_W - p_W_camera), offset);
         if (p) line.push_back(*p);
       }
-      DrawPolyline(image, line, in.gaze_on[h] ? kPurple : kGrey, in.gaze_on[h] ? 2 : 1);
-      if (const auto p = ToPixel(*cameras[e], X_CW[e], p_W, offsets[e])) {
-        DrawPoints(image, {*p}, in.hidden[h] ? kVermillion : kOrange, 6);
+      DrawPolyline(eye, line, in.gaze_on[h] ? kPurple : kGrey, in.gaze_on[h] ? 2 : 1);
+      if (const auto p = ToPixel(*cameras[e], X_CW[e], p_W, offset)) {
+        DrawPoints(eye, {*p}, in.hidden[h] ? kVermillion : kOrange, 6);
       }
     }
   }

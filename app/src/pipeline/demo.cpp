@@ -104,18 +104,24 @@ int RunClosedLoopDemo(const DemoOptions& options, std::ostream& console) {
     const bool lower = without["target_visible_fraction"].is_number() &&
                        without["target_visible_fraction"].get<double>() < main["target_visible_fraction"].get<double>();
     checks.push_back({"lower visibility without it", lower});
-    console << std::setprecision(4)
-            << "  occlusion avoidance          on        off\n"
-            << "  target visible fraction      " << std::setw(8) << Percent(main["target_visible_fraction"]) << "  "
-            << std::setw(8) << Percent(without["target_visible_fraction"]) << "   (frames not hidden by the robot)\n"
-            << "  frames hidden (right, left)  " << std::setw(3) << main["perception"]["targets"][0]["hidden_by_robot_frames"]
-            << ", " << std::setw(3) << main["perception"]["targets"][1]["hidden_by_robot_frames"] << "  " << std::setw(3)
-            << without["perception"]["targets"][0]["hidden_by_robot_frames"] << ", " << std::setw(3)
-            << without["perception"]["targets"][1]["hidden_by_robot_frames"] << "\n"
-            << "  ticks with a target lost     " << std::setw(8) << main["lost_target_ticks"] << "  " << std::setw(8)
-            << without["lost_target_ticks"] << "\n"
-            << "  mean |hand - true target|    " << std::setw(5) << 1000 * error_on << " mm  " << std::setw(5)
-            << 1000 * error_off << " mm   (cost of occlusion avoidance " << 1000 * (error_on - error_off) << " mm)\n";
+    const auto hidden = [](const nlohmann::json& run) {
+      return run["perception"]["targets"][0]["hidden_by_robot_frames"].dump() + ", " +
+             run["perception"]["targets"][1]["hidden_by_robot_frames"].dump();
+    };
+    const auto mm = [](double m) {
+      std::ostringstream text;
+      text << std::fixed << std::setprecision(1) << 1000 * m << " mm";
+      return text.str();
+    };
+    const auto row = [&](const std::string& what, const std::string& a, const std::string& b) {
+      console << "  " << std::left << std::setw(30) << what << std::right << std::setw(10) << a << std::setw(10) << b << "\n";
+    };
+    row("occlusion avoidance", "on", "off");
+    row("target visible fraction", Percent(main["target_visible_fraction"]), Percent(without["target_visible_fraction"]));
+    row("frames hidden (right, left)", hidden(main), hidden(without));
+    row("ticks with a target lost", main["lost_target_ticks"].dump(), without["lost_target_ticks"].dump());
+    row("mean |hand - true target|", mm(error_on), mm(error_off));
+    console << "  cost of occlusion avoidance in hand-target error: " << mm(error_on - error_off) << "\n";
   }
   if (options.check_replay && !StopRequested()) {
     ReplayOptions replay;

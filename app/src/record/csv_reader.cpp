@@ -104,6 +104,8 @@ LogTable ParseCsvLog(std::string_view text, std::string source) {
     field.clear();
     if (header.empty()) {
       header = std::move(fields);
+      // About one cell per 12 characters of a numeric log: one allocation instead of ~20.
+      cells.reserve(text.size() / 12);
       std::unordered_set<std::string_view> seen;
       for (const auto& name : header) {
         if (name.empty() || !seen.insert(name).second) {
@@ -157,8 +159,13 @@ LogTable ParseCsvLog(std::string_view text, std::string source) {
         end_record();
         ++line;
         break;
-      default:
-        field += c;
+      default: {
+        // A run of plain characters in one append: the log's cells are all plain numbers.
+        std::size_t j = i + 1;
+        while (j < text.size() && text[j] != ',' && text[j] != '\n' && text[j] != '\r' && text[j] != '"') ++j;
+        field.append(text.data() + i, j - i);
+        i = j - 1;
+      }
     }
   }
   if (in_quotes) {
