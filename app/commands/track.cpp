@@ -37,6 +37,10 @@ int RunTrackCommand(TrackCommandOptions& options) {
     std::printf("  target %d (%s hand): detection rate %.1f %%", t.id,
                 std::string(pointguard::datasets::HandName(t.hand)).c_str(), 100 * t.detection_rate);
     if (t.rmse_m) std::printf(", RMSE %.2f mm, p95 %.2f mm", 1e3 * *t.rmse_m, 1e3 * *t.p95_m);
+    if (t.coasting_rmse_m) {
+      std::printf(" (%zu unseen frames coasting: RMSE %.2f mm)", t.coasting_rows,
+                  1e3 * *t.coasting_rmse_m);
+    }
     std::printf("\n");
   }
   return 0;

@@ -10,12 +10,6 @@
 namespace pointguard::perception {
 namespace {
 
-calibration::AprilTagDetectorSettings WithFamily(calibration::AprilTagDetectorSettings settings,
-                                                 const std::string& family) {
-  settings.family = family;
-  return settings;
-}
-
 Eigen::Matrix3d Hat(const Eigen::Vector3d& w) {
   Eigen::Matrix3d W;
   W << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
@@ -73,11 +67,11 @@ StereoTagDetector::StereoTagDetector(const calibration::StereoRig& rig,
     : rig_(rig),
       targets_(targets),
       settings_(settings),
-      detectors_{calibration::AprilTagDetector(WithFamily(settings.detector, targets.tag_family)),
-                 calibration::AprilTagDetector(WithFamily(settings.detector, targets.tag_family))},
       undistorted_{UndistortedPixelMap(rig.cam0), UndistortedPixelMap(rig.cam1)} {
   ValidateStereoTagDetectorSettings(settings_);
   settings_.detector.family = targets.tag_family;
+  detectors_.emplace_back(settings_.detector.quad_decimate,
+                          calibration::AprilTagDetector(settings_.detector));
   if (!(targets_.tag_size_m > 0)) {
     throw std::invalid_argument("targets0: tag_size: " + std::to_string(targets_.tag_size_m) +
                                 " must be > 0");
@@ -116,15 +110,14 @@ StereoDetection StereoTagDetector::Detect(const datasets::StereoFrame& frame,
   return result;
 }
 
-calibration::AprilTagDetector& StereoTagDetector::DetectorFor(int eye, float quad_decimate) {
-  const std::size_t e = static_cast<std::size_t>(eye);
-  if (quad_decimate <= 0 || quad_decimate == settings_.detector.quad_decimate) return detectors_[e];
-  for (auto& [decimate, detector] : decimated_[e]) {
+calibration::AprilTagDetector& StereoTagDetector::DetectorFor(float quad_decimate) {
+  if (quad_decimate <= 0) return detectors_.front().second;
+  for (auto& [decimate, detector] : detectors_) {
     if (decimate == quad_decimate) return detector;
   }
   calibration::AprilTagDetectorSettings settings = settings_.detector;
   settings.quad_decimate = quad_decimate;
-  return decimated_[e].emplace_back(quad_decimate, calibration::AprilTagDetector(settings)).second;
+  return detectors_.emplace_back(quad_decimate, calibration::AprilTagDetector(settings)).second;
 }
 
 void StereoTagDetector::DetectEye(int eye, const cv::Mat& image, std::span<const SearchWindow> windows,
@@ -157,13 +150,13 @@ void StereoTagDetector::DetectEye(int eye, const cv::Mat& image, std::span<const
     out.push_back(found);
   };
   if (full) {
-    for (const calibration::TagDetection& det : detectors_[static_cast<std::size_t>(eye)].Detect(image)) {
+    for (const calibration::TagDetection& det : detectors_.front().second.Detect(image)) {
       accept(det);
     }
   } else {
     for (const SearchWindow& window : windows) {
       for (const calibration::TagDetection& det :
-           DetectorFor(eye, window.quad_decimate).Detect(image, window.rect)) {
+           DetectorFor(window.quad_decimate).Detect(image, window.rect)) {
         accept(det);
       }
     }

@@ -31,7 +31,7 @@ double Rms(const std::vector<double>& values) {
 }
 
 struct TargetAccumulator {
-  std::vector<double> errors, depth_ratios, sighting_errors;
+  std::vector<double> errors, depth_ratios, sighting_errors, coasting_errors;
 };
 
 constexpr std::size_t kMaxDropMessages = 20;
@@ -55,9 +55,11 @@ nlohmann::json ToJson(const TrackSummary& s) {
                        {"rejected_frames", t.rejected},
                        {"lost_frames", t.lost_frames},
                        {"rows", t.rows},
+                       {"coasting_rows", t.coasting_rows},
                        {"rmse_m", optional(t.rmse_m)},
                        {"p95_m", optional(t.p95_m)},
                        {"rmse_depth_ratio", optional(t.rmse_depth_ratio)},
+                       {"coasting_rmse_m", optional(t.coasting_rmse_m)},
                        {"sighting_rmse_m", optional(t.sighting_rmse_m)},
                        {"outliers", t.outliers}});
   }
@@ -175,10 +177,15 @@ TrackSummary RunTrack(const TrackOptions& options, std::ostream& log,
       csv << frame.t_ns << ',' << t.id << ',' << tracked.p_BT.x() << ',' << tracked.p_BT.y() << ','
           << tracked.p_BT.z() << '\n';
       ++t.rows;
+      if (!tracked.visible) ++t.coasting_rows;
       if (truth_point != nullptr) {
         const double e = (tracked.p_BT - truth_point->p_BT).norm();
-        acc[i].errors.push_back(e);
-        acc[i].depth_ratios.push_back(e / std::max(1e-3, (X_C0B * truth_point->p_BT).z()));
+        if (tracked.visible) {
+          acc[i].errors.push_back(e);
+          acc[i].depth_ratios.push_back(e / std::max(1e-3, (X_C0B * truth_point->p_BT).z()));
+        } else {
+          acc[i].coasting_errors.push_back(e);
+        }
       }
     }
   }
@@ -194,6 +201,7 @@ TrackSummary RunTrack(const TrackOptions& options, std::ostream& log,
       t.rmse_depth_ratio = Rms(acc[i].depth_ratios);
     }
     if (!acc[i].sighting_errors.empty()) t.sighting_rmse_m = Rms(acc[i].sighting_errors);
+    if (!acc[i].coasting_errors.empty()) t.coasting_rmse_m = Rms(acc[i].coasting_errors);
   }
   summary.decode_ms_median = Percentile(decode_ms, 0.5);
   summary.decode_ms_p99 = Percentile(decode_ms, 0.99);

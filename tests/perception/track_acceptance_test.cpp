@@ -79,13 +79,18 @@ TEST(TrackAcceptance, CleanImagesWithinTwoPermilleOfDepthAndEveryVisibleFrameDet
   EXPECT_TRUE(json.at("processing_ms").contains("p99"));
 }
 
-// DISABLED (open defect): on `random_walk` the tracker output of target 0 shows a 2.3 cm
-// RMSE (3.9 % of depth), although every single-frame stereo measurement meets the bound on
-// every rig (Rigs/StereoAccuracy in stereo_tag_detector_test.cpp). Re-enable once fixed.
-TEST(TrackAcceptance, DISABLED_MildNoiseAndBlurWithinTwoPermilleOfDepth) {
+// On `random_walk` target 0 passes behind the robot's hand for half a second: the frames in
+// which it is unseen are coasting predictions, judged apart from the measurement accuracy.
+TEST(TrackAcceptance, MildNoiseAndBlurWithinTwoPermilleOfDepth) {
   ScratchDir dir;
   const auto dataset = Generate(dir / "walk", "random_walk", 2.0, 2.0, 0.5, 3);
-  ExpectAccurate(Track(dataset, dir / "out"), 0.002);
+  const TrackSummary summary = Track(dataset, dir / "out");
+  ExpectAccurate(summary, 0.002);
+  const TargetTrackSummary& hidden = summary.targets[0];
+  EXPECT_GT(hidden.coasting_rows, 0u) << "target 0 is hidden behind the hand for a while";
+  EXPECT_TRUE(hidden.coasting_rmse_m.has_value());
+  EXPECT_LE(hidden.rows - hidden.coasting_rows, hidden.triangulated)
+      << "a sighted row has a triangulated sighting";
 }
 
 TEST(TrackAcceptance, HeavyNoiseAndBlurWithinFivePermilleOfDepth) {

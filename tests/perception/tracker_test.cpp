@@ -48,13 +48,33 @@ TEST(Tracker, ConstantVelocityTargetIsPredictedToTheControllerTick) {
   EXPECT_EQ(target.hand, datasets::Hand::kRight);
 }
 
-// DISABLED (open defect): the filtered error stays at 3 mm instead of below 1.5 mm; the
-// smoothing of the default filter on still targets is unexplained yet.
-TEST(Tracker, DISABLED_NoisySightingsAreSmoothedWhenTheProcessNoiseIsLow) {
+// The position variance of the optimal constant-velocity filter of one axis after n sightings
+// of variance r, 1/rate apart, with white-acceleration PSD q: the Riccati recursion written
+// out by hand (a differential check of the tracker's 6-state filter).
+double RiccatiPositionVariance(double q, double r, double dt, double v0_var, int n) {
+  double ppp = r, ppv = 0, pvv = v0_var;  // after the first sighting
+  for (int k = 1; k < n; ++k) {
+    // Predict.
+    ppp += 2 * dt * ppv + dt * dt * pvv + q * dt * dt * dt / 3;
+    ppv += dt * pvv + q * dt * dt / 2;
+    pvv += q * dt;
+    // Update with a position measurement.
+    const double s = ppp + r, kp = ppp / s, kv = ppv / s;
+    pvv -= kv * ppv;
+    ppv -= kp * ppv;
+    ppp -= kp * ppp;
+  }
+  return ppp;
+}
+
+TEST(Tracker, NoisySightingsAreSmoothedWhenTheProcessNoiseIsLow) {
   // The default process noise follows hand-held targets; a still one with low process
-  // noise must average the sightings down.
+  // noise must average the sightings down. "Low" is relative to the sightings: at 10 Hz a
+  // PSD of 0.05^2 m^2/s^3 lets the target wander 0.9 mm per frame on its own, so even the
+  // optimal filter keeps 1.7 mm per axis (3 mm in all) from 2 mm sightings. 1e-4 m/s^2/sqrt(Hz)
+  // is a target at rest.
   TrackerSettings settings;
-  settings.acceleration_noise = 0.05;
+  settings.acceleration_noise = 1e-4;
   Tracker tracker(TwoTargets(), settings);
   std::mt19937 rng(3);
   std::normal_distribution<double> noise(0, 0.002);
@@ -67,6 +87,15 @@ TEST(Tracker, DISABLED_NoisySightingsAreSmoothedWhenTheProcessNoiseIsLow) {
   const TrackedTarget target = tracker.Predict(1, 99 * kFrameNs);
   EXPECT_LT((target.p_BT - p).norm(), 0.0015)
       << "filtered error must be well below one sighting's 3.5 mm rms";
+  // The filter's own covariance is the optimal one for its model.
+  const double r = 0.002 * 0.002 + settings.min_measurement_sigma_m * settings.min_measurement_sigma_m;
+  const double expected_var =
+      RiccatiPositionVariance(settings.acceleration_noise * settings.acceleration_noise, r, 0.1,
+                              settings.initial_velocity_sigma * settings.initial_velocity_sigma, 100);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(target.covariance_p_BT(a, a), expected_var, 1e-3 * expected_var)
+        << "axis " << a << ": the tracker's covariance must follow the Riccati recursion";
+  }
 }
 
 TEST(Tracker, OutlierIsGatedAndAPersistentJumpIsReacquired) {

@@ -100,6 +100,10 @@ class StereoTagDetector {
   StereoDetection Detect(const datasets::StereoFrame& frame,
                          const std::array<std::span<const SearchWindow>, 2>& windows);
 
+  // Builds the detector of a window decimation ahead of its first use (otherwise the first
+  // window that asks for it pays for building it).
+  void PrepareDecimation(float quad_decimate) { DetectorFor(quad_decimate); }
+
   const calibration::StereoRig& rig() const { return rig_; }
   const datasets::TargetsDescription& targets() const { return targets_; }
   const StereoTagDetectorSettings& settings() const { return settings_; }
@@ -116,16 +120,16 @@ class StereoTagDetector {
   };
   void DetectEye(int eye, const cv::Mat& image, std::span<const SearchWindow> windows, bool full,
                  std::vector<EyeDetection>& out, StereoDetection& result);
-  calibration::AprilTagDetector& DetectorFor(int eye, float quad_decimate);
+  calibration::AprilTagDetector& DetectorFor(float quad_decimate);
   void Match(StereoDetection& result) const;
   double EpipolarErrorPx(const Corners2d& xy0, const Corners2d& xy1) const;
 
   calibration::StereoRig rig_;
   datasets::TargetsDescription targets_;
   StereoTagDetectorSettings settings_;
-  std::array<calibration::AprilTagDetector, 2> detectors_;
-  // Detectors of other decimations, per eye, made when a window first asks for one.
-  std::array<std::vector<std::pair<float, calibration::AprilTagDetector>>, 2> decimated_;
+  // One detector per decimation, the settings' own first, shared by the two eyes (searched
+  // one after the other). Each costs ~0.2 s to build (libapriltag's decode table).
+  std::vector<std::pair<float, calibration::AprilTagDetector>> detectors_;
   std::array<UndistortedPixelMap, 2> undistorted_;  // per eye, for the corner refinement
   Eigen::Isometry3d X_C0C1_, X_C1C0_;
   Eigen::Matrix3d E_;  // essential matrix: xy1^T E xy0 = 0

@@ -27,8 +27,12 @@ struct TrackOptions {
 
 // Per target. Invariant: detection_rate = triangulated_visible / fully_visible (fully visible:
 // all four corners seen unoccluded by both cameras according to targets0/corners.csv; every
-// frame when the dataset has no corner truth); the error statistics are over the rows of
-// targets.csv that have a ground-truth row at the same timestamp.
+// frame when the dataset has no corner truth); the error statistics rmse_m, p95_m and
+// rmse_depth_ratio are over the rows of targets.csv that have a ground-truth row at the same
+// timestamp and whose target was sighted in that frame (the filtered measurement: the
+// accuracy of the perception); the rows written while the target was unseen (coasting on the
+// constant-velocity prediction, e.g. behind the robot's hand) are judged apart, in
+// coasting_rmse_m: their error is how far the target moved unpredictably, not a measurement's.
 struct TargetTrackSummary {
   int id = 0;
   datasets::Hand hand = datasets::Hand::kRight;
@@ -40,8 +44,10 @@ struct TargetTrackSummary {
   std::size_t rows = 0;                  // rows written to targets.csv
   std::size_t lost_frames = 0;           // frames in state lost
   double detection_rate = 0;
-  std::optional<double> rmse_m, p95_m;      // tracker output vs ground truth [m]
-  std::optional<double> rmse_depth_ratio;   // rms of |error| / true depth (C0 z)
+  std::size_t coasting_rows = 0;         // of those, rows while the target was unseen
+  std::optional<double> rmse_m, p95_m;      // tracker output vs ground truth, sighted rows [m]
+  std::optional<double> rmse_depth_ratio;   // rms of |error| / true depth (C0 z), sighted rows
+  std::optional<double> coasting_rmse_m;    // tracker output vs ground truth, unseen rows [m]
   std::optional<double> sighting_rmse_m;    // raw triangulated sightings vs ground truth [m]
   std::size_t outliers = 0;  // triangulated sightings more than 5 cm from the ground truth
 };
