@@ -16,6 +16,7 @@ struct ControlNodeCommandOptions {
   pointguard::app::dds::DdsCliOptions dds;
   std::vector<std::string> targets;
   std::string lost_policy = "hold_last";
+  std::string occlusion = "off";
   bool no_realtime = false;
 };
 
@@ -58,6 +59,10 @@ const bool kRegistered = pointguard::app::RegisterCommand(
                      "hold_last keeps its last goal, return_to_rest brings it back to its rest posture")
           ->check(CLI::IsMember({"hold_last", "return_to_rest"}))
           ->capture_default_str();
+      cmd.add_option("--occlusion-avoidance", opts->occlusion,
+                     "the gaze-line capsules that keep the arms out of the cameras' view: on or off")
+          ->check(CLI::IsMember({"on", "off"}))
+          ->capture_default_str();
       cmd.add_option("--fifo-priority", opts->node.realtime.fifo_priority,
                      "SCHED_FIFO priority of the control thread, when permitted")
           ->check(CLI::Range(1, 99))
@@ -70,6 +75,7 @@ const bool kRegistered = pointguard::app::RegisterCommand(
         using namespace pointguard::app;
         for (const auto& target : opts->targets) opts->node.gate.targets.push_back(ParseTarget(target));
         opts->node.lost_policy = pointguard::perception::ParseLostTargetPolicy(opts->lost_policy);
+        opts->node.occlusion_avoidance = opts->occlusion == "on";
         if (opts->no_realtime) opts->node.realtime.fifo = opts->node.realtime.lock_memory = false;
         opts->node.config = opts->dds.Config();
         opts->node.domain_id = opts->dds.DomainId();

@@ -72,6 +72,7 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
   const control::RobotModel model = robot_sim::LoadRobotModel(model_path);
   const control::ControllerConfig config = control::ControllerConfig::FromModel(model);
   control::Controller controller(model, config);
+  controller.SetGazeCapsulesEnabled(options.occlusion_avoidance);
   robot_sim::KinematicSim sim(model, config.dt);
   sim.Reset(InitialPosture(model));
   const LostTargetResponse lost_response(model, config, options.lost_policy);
@@ -83,14 +84,18 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
   publisher_config.publish_targets = false;  // the perception node owns them
   StatePublisher publisher(participant, std::move(publisher_config));
   InputSubscriber input(participant, options.gate);
-  std::fprintf(log, "control-node: %s, %d joints, domain %u, %s, lost targets: %s\n", model_path.c_str(),
-               model.num_joints(), options.domain_id, Describe(options.config).c_str(),
-               std::string(perception::LostTargetPolicyName(options.lost_policy)).c_str());
+  std::fprintf(log, "control-node: %s, %d joints, domain %u, %s, lost targets: %s, occlusion avoidance %s\n",
+               model_path.c_str(), model.num_joints(), options.domain_id, Describe(options.config).c_str(),
+               std::string(perception::LostTargetPolicyName(options.lost_policy)).c_str(),
+               options.occlusion_avoidance ? "on" : "off");
   std::fflush(log);
 
   ControlNodeReport report;
   report.lost_policy = options.lost_policy;
-  report.min_distance = std::numeric_limits<double>::infinity();
+  report.min_distance = report.min_clearance = std::numeric_limits<double>::infinity();
+  // The robot's own pairs lead the world's pair list; virtual segments' pairs follow.
+  control::CollisionReport self_report;
+  const std::size_t num_robot_pairs = model.collision_pairs().size();
   std::array<HandInput, control::kNumHands> hands;
   const auto max_age_ns = static_cast<std::int64_t>(options.gate.max_age * kNsPerS);
   const Eigen::VectorXd hold = Eigen::VectorXd::Zero(model.num_joints());
@@ -184,7 +189,11 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
     if (result.status != control::StepStatus::kOk) ++report.invalid_steps;
     const bool any_goal = hands[0].has_goal || hands[1].has_goal;
     sim.Integrate(any_goal ? result.qdot : hold);
-    if (result.num_evaluated > 0) report.min_distance = std::min(report.min_distance, result.d);
+    if (result.num_evaluated > 0) report.min_clearance = std::min(report.min_clearance, result.d);
+    controller.world().Evaluate(controller.world().pairs().first(num_robot_pairs), config.d_a, self_report);
+    if (self_report.num_evaluated > 0) {
+      report.min_distance = std::min(report.min_distance, self_report.closest.distance);
+    }
 
     const std::int64_t stamp_ns = WallClockNs();
     FillJointState(sim.q(), sim.qdot(), stamp_ns, &joint_state);
@@ -233,9 +242,11 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
 }
 
 void PrintControlNodeReport(const ControlNodeReport& report, std::FILE* out) {
-  std::fprintf(out, "control-node: ticks=%lld deadline_misses=%lld invalid_steps=%lld min_distance=%.4f m\n",
+  std::fprintf(out,
+               "control-node: ticks=%lld deadline_misses=%lld invalid_steps=%lld min_distance=%.4f m "
+               "min_clearance=%.4f m\n",
                static_cast<long long>(report.ticks), static_cast<long long>(report.loop.deadline_misses),
-               static_cast<long long>(report.invalid_steps), report.min_distance);
+               static_cast<long long>(report.invalid_steps), report.min_distance, report.min_clearance);
   const LatencyStats& late = report.loop.lateness;
   std::fprintf(out,
                "control-node: loop skipped_periods=%lld lateness_median=%.1f us lateness_p99=%.1f us "

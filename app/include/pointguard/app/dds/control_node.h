@@ -39,6 +39,9 @@ struct ControlNodeOptions {
   double duration = 0.0;        // [s]; 0 runs until SIGINT/SIGTERM
   TargetGateConfig gate;
   perception::LostTargetPolicy lost_policy = perception::LostTargetPolicy::kHoldLast;
+  // The gaze-line capsules that keep the arms out of the cameras' view of the targets (the
+  // controller's default: off); Commands switch them at run time.
+  bool occlusion_avoidance = false;
   RealtimeOptions realtime;     // SCHED_FIFO and mlockall of the control thread, when permitted
 };
 
@@ -50,7 +53,9 @@ struct ControlNodeReport {
   std::int64_t resumed_events = 0;    // a lost hand got a fresh target again
   std::int64_t commands_applied = 0;
   std::int64_t invalid_steps = 0;     // Step() statuses other than ok
-  double min_distance = 0.0;          // [m] smallest closest-pair distance of the run
+  double min_distance = 0.0;          // [m] smallest distance between the robot's own segments
+  double min_clearance = 0.0;         // [m] smallest closest-pair distance the controller saw,
+                                      // virtual segments (gaze capsules, held object) included
   perception::LostTargetPolicy lost_policy = perception::LostTargetPolicy::kHoldLast;
   LoopStats loop;                     // deadline misses, wake-up lateness
   RealtimeReport realtime;            // what SCHED_FIFO / mlockall were granted
