@@ -76,7 +76,7 @@ const bool kRegistered = app::RegisterCommand(
       cmd.add_flag("--walk", o->walk, "sim: walk 0.4 m towards the targets while pointing");
       cmd.add_flag("--no-video", o->no_video, "do not write stereo.mp4");
       cmd.add_option("--video-codec", o->video_codec,
-                     "stereo.mp4's codec: h264 (plays everywhere, ~35 ms CPU a frame) or mpeg4 (desktop players, ~2.5 ms)")
+                     "stereo.mp4's codec: h264 (plays everywhere, ~13 ms CPU a frame) or mpeg4 (desktop players only, ~3 ms)")
           ->check(CLI::IsMember({"h264", "mpeg4"}))
           ->capture_default_str();
       cmd.add_flag("--no-plots", o->no_plots, "do not draw the PNG plots");

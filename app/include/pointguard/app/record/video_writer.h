@@ -17,9 +17,9 @@
 namespace pointguard::app {
 
 // The codec of a run's video. H.264 plays everywhere (browsers, GitHub) but OpenCV drives
-// libx264 at its default preset: about 35 ms of CPU per 1280x480 frame, three times the rest
-// of a dataset run. MPEG-4 part 2 costs about 2.5 ms a frame and plays in every desktop player
-// (VLC, mpv, ffplay) but not in browsers.
+// libx264 at its default preset (no way to ask for a faster one): about 13 ms of CPU per
+// 1280x480 frame, more than the rest of a dataset run (bench_pipeline). MPEG-4 part 2 costs
+// about 3 ms a frame and plays in desktop players (VLC, mpv, ffplay) but not in browsers.
 enum class VideoCodec { kH264, kMpeg4 };
 const char* VideoCodecName(VideoCodec codec);                   // "h264" | "mpeg4"
 bool ParseVideoCodec(const std::string& text, VideoCodec& codec);  // false for anything else
