@@ -82,6 +82,20 @@ void CollisionWorld::SetSegmentPose(int s, const Eigen::Isometry3d& X_LS) {
   segments_[static_cast<size_t>(s)].X_LS = X_LS;
 }
 
+void CollisionWorld::SetSegmentVelocity(int s, const Eigen::Vector3d& v_L, const Eigen::Vector3d& w_L) {
+  assert(s >= 0 && s < num_segments());
+  Entry& e = segments_[static_cast<size_t>(s)];
+  e.v_L = v_L;
+  e.w_L = w_L;
+  e.moving = !v_L.isZero(0.0) || !w_L.isZero(0.0);
+}
+
+Eigen::Vector3d CollisionWorld::SegmentPointVelocity(int s, const Eigen::Vector3d& p_W) const {
+  const Entry& e = segments_[static_cast<size_t>(s)];
+  if (!e.moving) return Eigen::Vector3d::Zero();
+  return e.v_W + e.w_W.cross(p_W - e.p_WLo);
+}
+
 void CollisionWorld::SetPrimitive(int s, int k, const Primitive& primitive_S) {
   assert(s >= 0 && s < num_segments() && k >= 0 && k < num_primitives(s));
   Primitive& p = primitives_S_[static_cast<size_t>(segments_[static_cast<size_t>(s)].first + k)];
@@ -91,8 +105,14 @@ void CollisionWorld::SetPrimitive(int s, int k, const Primitive& primitive_S) {
 
 void CollisionWorld::UpdatePoses(const KinematicsWorkspace& ws) {
   // Disabled segments too (it costs little), so that Distance() is current for every segment.
-  for (const Entry& e : segments_) {
-    const Eigen::Isometry3d X_WS = ws.X_WL(e.link) * e.X_LS;
+  for (Entry& e : segments_) {
+    const Eigen::Isometry3d& X_WL = ws.X_WL(e.link);
+    const Eigen::Isometry3d X_WS = X_WL * e.X_LS;
+    if (e.moving) {
+      e.v_W = X_WL.linear() * e.v_L;
+      e.w_W = X_WL.linear() * e.w_L;
+      e.p_WLo = X_WL.translation();
+    }
     for (int k = e.first; k < e.first + e.count; ++k) {
       const Primitive& p_S = primitives_S_[static_cast<size_t>(k)];
       Primitive& p_W = primitives_W_[static_cast<size_t>(k)];

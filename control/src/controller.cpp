@@ -501,6 +501,7 @@ void Controller::FillAvoidRows() {
   J_avoid_.resize(num_rows_, n_);
   J_force_.resize(num_rows_, n_);
   avoid_distance_.resize(num_rows_);
+  avoid_drift_.resize(num_rows_);
   for (int i = 0; i < num_rows_; ++i) {
     const SegmentDistance& pair = yellow_[static_cast<size_t>(i)];
     RelativeNormalJacobian(model_, kinematics_, pair.link_a, pair.p_WA, pair.link_b, pair.p_WB, pair.nhat_BA_W,
@@ -508,6 +509,11 @@ void Controller::FillAvoidRows() {
     J_avoid_.row(i) = J_avoid_.row(i).cwiseProduct(controlled_.transpose());
     J_force_.row(i) = J_avoid_.row(i).cwiseProduct(avoidance_.transpose());
     avoid_distance_[i] = pair.distance;
+    // d-dot = J_y qdot + n . (v_A - v_B), the second term from segments that move within their
+    // links (the walking legs): the avoidance and the dampers must see it, or a swinging thigh
+    // walks into a hand that q holds still.
+    avoid_drift_[i] = pair.nhat_BA_W.dot(world_.SegmentPointVelocity(pair.segment_a, pair.p_WA) -
+                                         world_.SegmentPointVelocity(pair.segment_b, pair.p_WB));
   }
 }
 
@@ -559,7 +565,9 @@ void Controller::CollisionAvoidance() {
   for (int i = 0; i < rows; ++i) {
     const double d = avoid_distance_[i];
     avoid_weight_[i] = config_.mode == AvoidanceMode::kPaper ? 1.0 : BlendingCoefficient(d, config_.d_a, config_.d_b);
-    avoid_force_[i] = VirtualForce(d, config_.d_a, config_.k);
+    // The separation speed F asks of q, plus what an approaching leg takes away (a receding
+    // one is not followed).
+    avoid_force_[i] = VirtualForce(d, config_.d_a, config_.k) + std::max(0.0, -avoid_drift_[i]);
   }
   // Eq. 2: J_y# F on the avoidance joints (3 shoulder + elbow per arm, paper Sec. IV-A).
   force_inverse_.Compute(J_f, avoidance_, avoid_weight_, config_.avoidance_damping);
@@ -598,12 +606,12 @@ void Controller::Filter() {
     r.filter.active = r.filter.correction > 0.0;
     return;
   }
-  // Velocity dampers on every yellow pair: d-dot >= -xi (d - d_s) / (d_a - d_s).
+  // Velocity dampers on every yellow pair: J_y qdot + drift >= -xi (d - d_s) / (d_a - d_s).
   G_ = J_avoid_;
   h_.resize(num_rows_);
   const double span = config_.d_a - config_.damper_stop;
   for (int i = 0; i < num_rows_; ++i) {
-    h_[i] = -config_.damper_speed * (avoid_distance_[i] - config_.damper_stop) / span;
+    h_[i] = -config_.damper_speed * (avoid_distance_[i] - config_.damper_stop) / span - avoid_drift_[i];
   }
   r.filter = FilterVelocity(qdot_blend_, mobility_, lo_, hi_, G_, h_, qdot_out_);
 }

@@ -82,6 +82,7 @@ double WalkingPattern::FootAfter(int foot, int steps) const {
 
 WalkState WalkingPattern::Evaluate(double t) const {
   WalkState state;
+  state.t = t;
   const double phase_time = (t - command_.start_time) / command_.step_period;
   int step = static_cast<int>(std::floor(phase_time));
   double phase = phase_time - step;
@@ -126,13 +127,11 @@ WalkState WalkingPattern::Evaluate(double t) const {
   return state;
 }
 
-void WalkingPattern::Apply(const WalkState& state, Eigen::Ref<Eigen::VectorXd> q, control::CollisionWorld& world) const {
-  q[heel_x_] = state.heel_x;
-  q[heel_y_] = state.heel_y;
-  q[heel_yaw_] = state.heel_yaw;
+WalkingPattern::LegPoses WalkingPattern::Poses(const WalkState& state) const {
   const Isometry3d X_WB = Eigen::Translation3d(state.heel_x, state.heel_y, 0.0) *
                           Eigen::AngleAxisd(state.heel_yaw, Vector3d::UnitZ());
   const Isometry3d X_BW = X_WB.inverse();
+  LegPoses poses;
   for (size_t i = 0; i < 2; ++i) {
     const Leg& leg = legs_[i];
     // The ankle sits above the foot's floor point by its standing height.
@@ -151,12 +150,32 @@ void WalkingPattern::Apply(const WalkState& state, Eigen::Ref<Eigen::VectorXd> q
     }
     const Vector3d p_BK = leg.p_BH + Pitch(thigh_pitch) * Vector3d(0, 0, -l1);
     const double shank_pitch = PitchTowards(p_BA.x() - p_BK.x(), p_BA.z() - p_BK.z());
-    const Isometry3d X_thigh = RotationAbout(leg.p_BH, Pitch(thigh_pitch), leg.p_BH);
-    const Isometry3d X_shank = RotationAbout(p_BK, Pitch(shank_pitch), leg.p_BK0);
-    const Isometry3d X_foot = RotationAbout(p_BA, Eigen::Matrix3d::Identity(), leg.p_BA0);
-    world.SetSegmentPose(leg.thigh, X_thigh);
-    world.SetSegmentPose(leg.lower_leg, X_shank);
-    world.SetSegmentPose(leg.foot, X_foot);
+    poses[i][0] = RotationAbout(leg.p_BH, Pitch(thigh_pitch), leg.p_BH);
+    poses[i][1] = RotationAbout(p_BK, Pitch(shank_pitch), leg.p_BK0);
+    poses[i][2] = RotationAbout(p_BA, Eigen::Matrix3d::Identity(), leg.p_BA0);
+  }
+  return poses;
+}
+
+void WalkingPattern::Apply(const WalkState& state, Eigen::Ref<Eigen::VectorXd> q, control::CollisionWorld& world) const {
+  q[heel_x_] = state.heel_x;
+  q[heel_y_] = state.heel_y;
+  q[heel_yaw_] = state.heel_yaw;
+  // The leg velocities by a forward difference of the pattern itself (a plan, not a
+  // measurement): X_BS(t + h) X_BS(t)^-1 is the motion of each segment over h.
+  constexpr double kVelocityStep = 1e-3;  // s
+  const LegPoses now = Poses(state);
+  const LegPoses ahead = Poses(Evaluate(state.t + kVelocityStep));
+  for (size_t i = 0; i < 2; ++i) {
+    const Leg& leg = legs_[i];
+    const std::array<int, 3> segments = {leg.thigh, leg.lower_leg, leg.foot};
+    for (size_t k = 0; k < 3; ++k) {
+      world.SetSegmentPose(segments[k], now[i][k]);
+      const Isometry3d delta = ahead[i][k] * now[i][k].inverse();
+      const Eigen::AngleAxisd rotation(delta.linear());
+      world.SetSegmentVelocity(segments[k], delta.translation() / kVelocityStep,
+                               rotation.axis() * (rotation.angle() / kVelocityStep));
+    }
   }
 }
 

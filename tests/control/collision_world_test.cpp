@@ -198,5 +198,26 @@ TEST(CollisionWorld, SetUpErrorsAreReported) {
   EXPECT_THROW(world.AddPair(s, s), std::runtime_error) << "a segment with itself";
 }
 
+// A segment's own velocity within its link is a rigid motion, rotated into W with the link:
+// v(p) = R_WL v_L + (R_WL w_L) x (p - o_L). Zero until set, for every other segment.
+TEST(CollisionWorld, SegmentVelocityIsARigidMotionInTheLinkFrame) {
+  const RobotModel& model = Humanoid();
+  Posed posed(model);
+  VectorXd q = model.rest_configuration();
+  q[model.JointIndex("heel_yaw")] = 0.5;  // B turned: the velocity must be rotated into W
+  q[model.JointIndex("heel_x")] = 0.3;
+  const int thigh = model.SegmentIndex("r_thigh");
+  const Vector3d v_L(0.1, 0.0, 0.0), w_L(0.0, 2.0, 0.0);
+  posed.world.SetSegmentVelocity(thigh, v_L, w_L);
+  posed.Pose(model, q);
+  const Eigen::Isometry3d& X_WL = posed.ws.X_WL(posed.world.segment_link(thigh));
+  const Vector3d p_W = posed.world.WorldPrimitives(thigh)[0].b;
+  const Vector3d expected = X_WL.linear() * (v_L + w_L.cross(X_WL.inverse() * p_W));
+  EXPECT_NEAR((posed.world.SegmentPointVelocity(thigh, p_W) - expected).norm(), 0.0, 1e-12);
+  EXPECT_EQ(posed.world.SegmentPointVelocity(model.SegmentIndex("l_thigh"), p_W), Vector3d::Zero());
+  posed.world.SetSegmentVelocity(thigh, Vector3d::Zero(), Vector3d::Zero());
+  EXPECT_EQ(posed.world.SegmentPointVelocity(thigh, p_W), Vector3d::Zero()) << "cleared";
+}
+
 }  // namespace
 }  // namespace pointguard::control

@@ -62,5 +62,39 @@ TEST(WalkingPattern, PosesTheLegSegmentsAndTheHeelJoints) {
   EXPECT_NEAR((world.WorldPrimitives(thigh)[0].a - hip).norm(), 0.0, 1e-9);
 }
 
+// The controller's velocity dampers see the legs only through SetSegmentVelocity: the velocity
+// Apply reports for a point on a swinging leg must be its motion between two evaluations.
+TEST(WalkingPattern, LegSegmentVelocitiesMatchTheirMotion) {
+  const control::RobotModel& model = Humanoid();
+  const WalkingPattern walk(model, WalkCommand{});
+  control::KinematicsWorkspace ws(model);
+  control::CollisionWorld now(model), later(model);
+  constexpr double kH = 1e-5;  // s
+  int checked = 0;
+  // Mid-step instants: at touch-down the legs are straight and the knee starts bending as the
+  // square root of time, where no finite velocity describes it.
+  for (double phase = 0.3; walk.command().start_time + phase * walk.command().step_period < walk.end_time(); phase += 0.35) {
+    const double t = walk.command().start_time + phase * walk.command().step_period;
+    Eigen::VectorXd q = model.rest_configuration(), q_later = q;
+    walk.Apply(walk.Evaluate(t), q, now);
+    walk.Apply(walk.Evaluate(t + kH), q_later, later);
+    control::ForwardKinematics(model, q, ws);
+    now.UpdatePoses(ws);
+    control::ForwardKinematics(model, q, ws);  // the same B: the legs' motion within B only
+    later.UpdatePoses(ws);
+    for (const char* name : {"r_thigh", "l_lower_leg", "r_foot"}) {
+      const int s = model.SegmentIndex(name);
+      const control::Primitive& a = now.WorldPrimitives(s)[0];
+      const control::Primitive& b = later.WorldPrimitives(s)[0];
+      const Eigen::Vector3d v_fd = (b.b - a.b) / kH;  // the far end of the capsule, a point of the segment
+      const Eigen::Vector3d v = now.SegmentPointVelocity(s, a.b);
+      EXPECT_NEAR((v - v_fd).norm(), 0.0, 5e-3 + 0.05 * v_fd.norm()) << name << " at t = " << t << ": " << v.transpose()
+                                                                     << " vs finite difference " << v_fd.transpose();
+      checked += v_fd.norm() > 0.05 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(checked, 5) << "the walk should swing the legs at more than 5 cm/s";
+}
+
 }  // namespace
 }  // namespace pointguard::robot_sim

@@ -79,6 +79,13 @@ class CollisionWorld {
   void SetLink(int s, int link);
   // Moves segment s within its link: X_LS, e.g. the walking pattern placing a leg segment in B.
   void SetSegmentPose(int s, const Eigen::Isometry3d& X_LS);
+  // The velocity of segment s within its link, which no joint of q explains (the walking legs):
+  // v_L, the velocity of the segment's point at the link origin, and w_L, its angular velocity,
+  // both in the link frame (m/s, rad/s). Zero until set; SetSegmentPose leaves it alone.
+  void SetSegmentVelocity(int s, const Eigen::Vector3d& v_L, const Eigen::Vector3d& w_L);
+  // The velocity in W of the point p_W fixed to segment s, relative to the segment's link, as
+  // of the last UpdatePoses (zero for a segment that only its link moves).
+  Eigen::Vector3d SegmentPointVelocity(int s, const Eigen::Vector3d& p_W) const;
   // Replaces primitive k of segment s (in the segment frame), e.g. a gaze line's ends.
   void SetPrimitive(int s, int k, const Primitive& primitive_S);
   int num_primitives(int s) const { return segments_[static_cast<size_t>(s)].count; }
@@ -103,6 +110,12 @@ class CollisionWorld {
     int count = 0;
     bool enabled = true;
     Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
+    Eigen::Vector3d v_L = Eigen::Vector3d::Zero();  // m/s, SetSegmentVelocity
+    Eigen::Vector3d w_L = Eigen::Vector3d::Zero();  // rad/s
+    bool moving = false;                            // v_L or w_L non-zero
+    Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  // v_L and w_L in W, at the last UpdatePoses
+    Eigen::Vector3d w_W = Eigen::Vector3d::Zero();
+    Eigen::Vector3d p_WLo = Eigen::Vector3d::Zero();  // m, the link origin in W
   };
   int num_links_ = 0;
   std::vector<Entry> segments_;

@@ -255,6 +255,7 @@ class Controller {
   AvoidJacobian J_avoid_;  // full rows over the controlled joints
   AvoidJacobian J_force_;  // the same rows on the avoidance joints only
   AvoidVector avoid_distance_;
+  AvoidVector avoid_drift_;  // m/s, d-dot of each row from segment motion no joint explains (walking legs)
   AvoidVector avoid_weight_;
   AvoidVector avoid_force_;
   JointVector xi_, qdot_wbm_, qdot_ca_, qdot_blend_, qdot_out_, tmp_;

@@ -31,6 +31,7 @@ struct WalkCommand {
 
 // The heel frame and the feet at one instant, in W.
 struct WalkState {
+  double t = 0.0;  // s, the instant Evaluate was asked for
   double heel_x = 0.0, heel_y = 0.0, heel_yaw = 0.0;  // m, m, rad
   std::array<Eigen::Vector3d, 2> p_W_foot;  // ankle-below points on the floor (+ lift); [0] right
   bool walking = false;  // a step is in progress
@@ -44,7 +45,9 @@ class WalkingPattern {
                  double y0 = 0.0, double yaw0 = 0.0);
 
   WalkState Evaluate(double t) const;
-  // Writes the heel joints into q and poses the leg segments of `world` for `state`.
+  // Writes the heel joints into q, poses the leg segments of `world` for `state` and sets
+  // their velocities within B (SetSegmentVelocity), which the controller's velocity dampers
+  // need: no joint of q moves the legs.
   void Apply(const WalkState& state, Eigen::Ref<Eigen::VectorXd> q, control::CollisionWorld& world) const;
 
   const WalkCommand& command() const { return command_; }
@@ -58,6 +61,9 @@ class WalkingPattern {
     Eigen::Vector3d p_BH, p_BK0, p_BA0;         // hip, knee, ankle at the standing pose
     double thigh_length = 0.0, shank_length = 0.0;
   };
+  // X_BS of each leg's thigh, lower leg and foot segments ([leg][0..2]).
+  using LegPoses = std::array<std::array<Eigen::Isometry3d, 3>, 2>;
+  LegPoses Poses(const WalkState& state) const;
   // Foot x along the walking direction (m from the start) after `steps` completed steps.
   double FootAfter(int foot, int steps) const;
 
