@@ -1,4 +1,5 @@
-// `pointguard scenario NAME [--out DIR]`: the paper's experiments, headless and in lockstep.
+// `pointguard scenario NAME|FILE [--out DIR]`: the paper's experiments (or a scenario YAML file,
+// robot_sim/scenarios/example.yaml), headless and in lockstep.
 // `--list` names them; `--random N --seed S` runs the random safety campaign.
 #include <filesystem>
 #include <iostream>
@@ -10,6 +11,7 @@
 #include "pointguard/app/scenario_report.h"
 #include "pointguard/robot_sim/robot_model_file.h"
 #include "pointguard/robot_sim/scenario.h"
+#include "pointguard/robot_sim/scenario_file.h"
 
 namespace {
 
@@ -49,15 +51,14 @@ int RunScenarioCommand(const ScenarioOptions& o) {
               << "  failing seeds " << s["failing_seeds"].dump() << "\n  " << o.out << "/summary.json\n";
     return s["failing_seeds"].empty() ? 0 : 1;
   }
-  if (o.name.empty()) throw std::runtime_error("name a scenario (see --list) or use --random N");
-  if (o.name.find('/') != std::string::npos || o.name.ends_with(".yaml")) {
-    if (!std::filesystem::exists(o.name)) throw std::runtime_error("scenario file '" + o.name + "' does not exist");
-    throw std::runtime_error("scenario file '" + o.name + "': scenario files are not supported yet; use a name from --list");
-  }
-  robot_sim::ScenarioSpec spec = robot_sim::MakeScenario(o.name, model);
+  if (o.name.empty()) throw std::runtime_error("name a scenario (see --list) or a scenario file, or use --random N");
+  // A path (an existing file, or anything that looks like one) is a scenario file.
+  const bool is_file = std::filesystem::is_regular_file(o.name) || o.name.find('/') != std::string::npos ||
+                       o.name.ends_with(".yaml") || o.name.ends_with(".yml");
+  robot_sim::ScenarioSpec spec = is_file ? robot_sim::LoadScenarioFile(o.name, model) : robot_sim::MakeScenario(o.name, model);
   if (!o.gaze_capsules.empty()) spec.gaze_capsules = o.gaze_capsules == "on";
   const nlohmann::json s = pointguard::app::RunScenarioToDirectory(model, spec, config, o.out);
-  std::cout << "scenario " << o.name << " (" << s["params"]["mode"].get<std::string>() << "): " << s["ticks"]
+  std::cout << "scenario " << spec.name << " (" << s["params"]["mode"].get<std::string>() << "): " << s["ticks"]
             << " ticks, min distance " << s["min_distance_m"] << " m, penetrations " << s["penetrations"] << ", nan "
             << s["nan_count"] << ", joint-limit violations " << s["joint_limit_violations"] << "\n"
             << "  final error right " << s["final_error_m"]["right"] << " m, left " << s["final_error_m"]["left"]
@@ -69,7 +70,7 @@ int RunScenarioCommand(const ScenarioOptions& o) {
 const bool kRegistered = pointguard::app::RegisterCommand(
     "scenario", "controller-only simulation of a paper experiment, or the random safety campaign", [](CLI::App& cmd) {
       auto o = std::make_shared<ScenarioOptions>();
-      cmd.add_option("name", o->name, "scenario name (see --list)");
+      cmd.add_option("name", o->name, "scenario name (see --list) or scenario YAML file (robot_sim/scenarios/example.yaml)");
       cmd.add_flag("--list", o->list, "list the built-in scenarios and exit");
       cmd.add_option("--out", o->out, "output directory for log.csv and summary.json")->capture_default_str();
       cmd.add_option("--model", o->model, "robot model YAML (default: robot_sim/models/humanoid.yaml)");

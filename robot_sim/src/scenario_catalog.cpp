@@ -94,7 +94,8 @@ ScenarioSpec MakeScenario(std::string_view name, const control::RobotModel& mode
   } else {
     std::string known;
     for (const ScenarioInfo& info : kCatalog) known += (known.empty() ? "" : ", ") + std::string(info.name);
-    throw std::runtime_error("unknown scenario '" + std::string(name) + "' (known: " + known + ")");
+    throw std::runtime_error("unknown scenario '" + std::string(name) + "' (known: " + known +
+                             "; or give a scenario file, e.g. robot_sim/scenarios/example.yaml)");
   }
   return s;
 }

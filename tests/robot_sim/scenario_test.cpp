@@ -70,10 +70,14 @@ TEST(Scenario, CatalogListsTheEightExperimentsAndRejectsUnknownNames) {
   }
 }
 
-// KNOWN GAP (issue 3, criterion 1): the hand's surface stops 1.75 cm from P*, not within 1 cm:
-// the blend settles at d ~ 0.02 (between d_b and d_a, where f F balances the pull) and the
-// forearm reaches the chest before the hand is centred on P*. Disabled, not loosened, until
-// the controller meets it; run with --gtest_also_run_disabled_tests.
+// KNOWN GAP (issue 3, criterion 1): the hand's surface stops 1.86 cm from P*, not within 1 cm.
+// Measured at the final posture: the blend settles where f F balances the task pull in the
+// normal direction, k (d_a - d_b) f^2 = (1 - f) v (v ~ 0.5 m/s gives d ~ 1.9 cm), and the
+// minimum-norm J_y# F is nearly parallel in joint space to the task motion (the CA moves the tip
+// by -0.46 times what the WBM asks, tangential part included) while the CA-nullspace reaching
+// adds about 2 mm/s; the torso meanwhile drifts to its translation limits (nothing opposes it:
+// it moves the hand and the body together). README "scenarios" lists what was tried. Disabled,
+// not loosened, until the controller meets it; run with --gtest_also_run_disabled_tests.
 TEST(Scenario, DISABLED_TargetInsideBodyStopsAtTheClosestPointOutside) {
   ScenarioRun run(Humanoid(), MakeScenario("target_inside_body", Humanoid()), DefaultConfig());
   run.RunToEnd();
@@ -220,6 +224,16 @@ TEST(RandomCampaign, TwoHundredTrialsHaveNoPenetrationNanOrLimitViolation) {
   EXPECT_EQ(violations, 0);
   EXPECT_TRUE(failing.empty()) << "first failing seed " << (failing.empty() ? 0 : failing.front())
                                << " (rerun: pointguard scenario --random 1 --seed <it>)";
+}
+
+// Trial 2528 of the 5,000-trial campaign: a walking thigh swings into a hand that q holds still.
+// The dampers must count the legs' own motion (SetSegmentVelocity), which no joint explains.
+TEST(RandomCampaign, SwingingThighDoesNotWalkIntoTheHand) {
+  const ScenarioSpec spec = MakeRandomTrial(2528, Humanoid());
+  ASSERT_TRUE(spec.walk.has_value());
+  ScenarioRun run(Humanoid(), spec, DefaultConfig());
+  run.RunToEnd();
+  ExpectSafe(run.metrics(), spec.name);
 }
 
 TEST(RandomCampaign, TrialsAreReproducibleFromTheirSeed) {
