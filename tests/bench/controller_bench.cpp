@@ -6,8 +6,11 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "pointguard/control/controller.h"
@@ -35,6 +38,18 @@ std::vector<Eigen::VectorXd> Postures(const char* scenario, control::AvoidanceMo
   return q;
 }
 
+// Step times (us) of the last run of each benchmark, by scenario and mode (0 paper, 1 multi-pair).
+std::map<std::string, std::array<std::vector<double>, 2>>& Samples() {
+  static std::map<std::string, std::array<std::vector<double>, 2>> samples;
+  return samples;
+}
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
+}
+
 void BM_Step(benchmark::State& state, const char* scenario, control::AvoidanceMode mode) {
   const std::vector<Eigen::VectorXd> postures = Postures(scenario, mode);
   control::ControllerConfig config = control::ControllerConfig::FromModel(Model());
@@ -53,10 +68,34 @@ void BM_Step(benchmark::State& state, const char* scenario, control::AvoidanceMo
     samples.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
     i = (i + 1) % postures.size();
   }
-  std::sort(samples.begin(), samples.end());
-  state.counters["median_us"] = samples[samples.size() / 2];
-  state.counters["p99_us"] = samples[std::min(samples.size() - 1, samples.size() * 99 / 100)];
-  state.counters["max_us"] = samples.back();
+  state.counters["median_us"] = Quantile(samples, 0.5);
+  state.counters["p99_us"] = Quantile(samples, 0.99);
+  state.counters["max_us"] = Quantile(samples, 1.0);
+  Samples()[scenario][mode == control::AvoidanceMode::kPaper ? 0 : 1] = std::move(samples);
+}
+
+// The goal, side by side for both modes: median and p99 of the wall time of one Step.
+void PrintStepTimes() {
+  constexpr double kMedianGoal = 10.0, kP99Goal = 50.0;  // us
+  std::printf("\nFull Controller::Step wall time [us] (goal: median <= %.0f, p99 <= %.0f in both modes)\n", kMedianGoal,
+              kP99Goal);
+  std::printf("%-26s %10s %10s | %10s %10s | %s\n", "postures of", "paper:med", "p99", "multi:med", "p99", "goal");
+  std::array<std::vector<double>, 2> all;
+  auto row = [&](const std::string& name, const std::array<std::vector<double>, 2>& s) {
+    bool met = true;
+    double m[2], p[2];
+    for (int k = 0; k < 2; ++k) {
+      m[k] = Quantile(s[static_cast<size_t>(k)], 0.5);
+      p[k] = Quantile(s[static_cast<size_t>(k)], 0.99);
+      met = met && !s[static_cast<size_t>(k)].empty() && m[k] <= kMedianGoal && p[k] <= kP99Goal;
+    }
+    std::printf("%-26s %10.2f %10.2f | %10.2f %10.2f | %s\n", name.c_str(), m[0], p[0], m[1], p[1], met ? "met" : "NOT met");
+  };
+  for (const auto& [scenario, s] : Samples()) {
+    row(scenario, s);
+    for (size_t k = 0; k < 2; ++k) all[k].insert(all[k].end(), s[k].begin(), s[k].end());
+  }
+  row("all", all);
 }
 
 BENCHMARK_CAPTURE(BM_Step, arms_crossing_paper, "arms_crossing", control::AvoidanceMode::kPaper);
@@ -93,6 +132,7 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  PrintStepTimes();
   PrintSmoothness();
   return 0;
 }
