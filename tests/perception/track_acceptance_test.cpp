@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -11,6 +12,7 @@
 
 #include "pointguard/app/generate/dataset_generator.h"
 #include "pointguard/perception/frame_source.h"
+#include "pointguard/robot_sim/stereo_renderer.h"
 #include "scratch_dir.h"
 
 namespace pointguard::perception {
@@ -150,6 +152,99 @@ TEST(TrackAcceptance, OccludedTargetIsLostWithinItsStalenessTimeAndNeverHallucin
   }
   EXPECT_GT(longest_hidden_s, lost_after_s) << "the scenario must hide target 0 long enough";
   EXPECT_GT(lost_checks, 0);
+}
+
+// A dataset of a rig unlike the generator's, written with the dataset writer: EuRoC's cam0/cam1
+// intrinsics and strong barrel distortion (k1 = -0.28) at 752x480, the right camera rotated by
+// 2 degrees, a 0.11 m baseline, 15 Hz, tag ids 42 and 317 of 0.12 m. `track` gets all of it
+// from the files only.
+std::filesystem::path WriteOtherRigDataset(const std::filesystem::path& dir) {
+  auto camera = [](double f, std::array<double, 4> d) {
+    calibration::CameraModel c;
+    c.width_px = 752;
+    c.height_px = 480;
+    c.fu = f;
+    c.fv = f * 1.002;
+    c.cu = 367.2;
+    c.cv = 248.4;
+    c.distortion = d;
+    return c;
+  };
+  calibration::StereoRig rig;
+  rig.cam0 = camera(458.654, {-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05});
+  rig.cam1 = camera(457.587, {-0.28368365, 0.07451284, -0.00010473, -3.55590700e-05});
+  Eigen::Matrix3d R_BC;  // optical -> base (x forward, y left, z up)
+  R_BC << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  rig.X_BC0.linear() = R_BC;
+  rig.X_BC0.translation() = Eigen::Vector3d(0.04, 0.055, 1.1);
+  Eigen::Isometry3d X_C0C1 = Eigen::Isometry3d::Identity();
+  X_C0C1.linear() = (Eigen::AngleAxisd(0.03, Eigen::Vector3d::UnitY()) *
+                     Eigen::AngleAxisd(-0.015, Eigen::Vector3d::UnitX()))
+                        .matrix();
+  X_C0C1.translation() = Eigen::Vector3d(0.11, 0.001, -0.0007);
+  rig.X_BC1 = rig.X_BC0 * X_C0C1;
+  rig.rate_hz = 15;
+  datasets::TargetsDescription targets;
+  targets.tag_size_m = 0.12;
+  targets.targets = {{42, datasets::Hand::kRight}, {317, datasets::Hand::kLeft}};
+
+  robot_sim::RenderSettings look;
+  look.tag_size_m = targets.tag_size_m;
+  look.noise_sigma = 2;
+  look.blur_sigma_px = 0.5;
+  robot_sim::StereoRenderer renderer(
+      rig, look, robot_sim::MakeBackground(robot_sim::DefaultBackgroundPhoto(), 7));
+  datasets::EurocWriter writer(dir, rig, targets);
+  constexpr int kFrames = 24;
+  for (int k = 0; k < kFrames; ++k) {
+    const std::int64_t t_ns = 1'000'000'000 + k * 1'000'000'000LL / 15;
+    // Both tags recede from 0.45 m to 1.35 m in C0, one left and one right of the axis.
+    const double depth = 0.45 + 0.9 * k / (kFrames - 1);
+    robot_sim::Scene scene;
+    for (int t = 0; t < 2; ++t) {
+      const double side = t == 0 ? -1 : 1;
+      Eigen::Isometry3d X_C0T = Eigen::Isometry3d::Identity();
+      X_C0T.translation() = Eigen::Vector3d(side * (0.09 + 0.13 * depth), 0.03 * depth, depth);
+      X_C0T.linear() = Eigen::AngleAxisd(0.35, Eigen::Vector3d(0.3, side, 0.2).normalized()).matrix();
+      scene.targets.push_back({targets.targets[t].id, rig.X_BC0 * X_C0T});
+    }
+    const robot_sim::StereoView view = renderer.Render(scene, static_cast<std::uint64_t>(k + 1));
+    writer.Write(t_ns, view.left.image, view.right.image);
+    for (int t = 0; t < 2; ++t) {
+      writer.WriteTruth({t_ns, scene.targets[t].id, scene.targets[t].X_BT.translation()});
+      for (int cam = 0; cam < 2; ++cam) {
+        const robot_sim::TargetView& seen = (cam == 0 ? view.left : view.right).targets[t];
+        datasets::CornerTruth corners;
+        corners.t_ns = t_ns;
+        corners.id = seen.id;
+        corners.camera = cam;
+        corners.visibility = seen.visibility == robot_sim::TargetVisibility::kVisible
+                                 ? datasets::Visibility::kVisible
+                                 : (seen.visibility == robot_sim::TargetVisibility::kOccluded
+                                        ? datasets::Visibility::kOccluded
+                                        : datasets::Visibility::kOutOfView);
+        corners.visible_fraction = seen.visible_fraction;
+        corners.corners_px = seen.corners_px;
+        writer.WriteCorners(corners);
+      }
+    }
+  }
+  writer.Close();
+  return dir;
+}
+
+TEST(TrackAcceptance, AnotherRigTagIdsAndSizeComeFromTheDatasetFiles) {
+  ScratchDir dir;
+  const auto dataset = WriteOtherRigDataset(dir / "euroc_rig");
+  const TrackSummary summary = Track(dataset, dir / "out");
+  EXPECT_EQ(summary.frames, 24u);
+  ExpectAccurate(summary, 0.002);
+  EXPECT_EQ(summary.targets[0].id, 42);
+  EXPECT_EQ(summary.targets[1].id, 317);
+  EXPECT_GE(summary.targets[0].fully_visible + summary.targets[1].fully_visible, 44u)
+      << "the poses must keep both tags in view of both cameras";
+  // 24 frames at 15 Hz span 1.6 s.
+  EXPECT_NEAR(summary.dataset_s, 1.6, 1e-6);
 }
 
 // A short clean dataset for the bad-input cases.
