@@ -18,7 +18,7 @@ using control::Hand;
 nlohmann::json Finite(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
 
 std::vector<std::string> LogColumns(const control::RobotModel& model) {
-  std::vector<std::string> columns = {"t_ns", "tick", "d_m", "force_n", "f_d", "zone", "closest_a", "closest_b",
+  std::vector<std::string> columns = {"t_ns", "tick", "d_m", "force_mps", "f_d", "zone", "closest_a", "closest_b",
                                       "err_right_m", "err_left_m"};
   for (const char* what : {"hand", "target", "reference"}) {
     for (const char* hand : {"right", "left"}) {

@@ -83,7 +83,7 @@ TEST(PipelineRun, SimLockstepIsBitIdenticalAndWritesEveryOutput) {
   }
   const LogTable log = ReadCsvLog(dir.File("a/log.csv"));
   EXPECT_EQ(log.rows(), 300u);
-  for (const char* column : {"t_ns", "tick", "d_m", "force_n", "f_d", "zone", "closest_a", "closest_b", "err_right_m",
+  for (const char* column : {"t_ns", "tick", "d_m", "force_mps", "f_d", "zone", "closest_a", "closest_b", "err_right_m",
                              "err_left_m", "true_right_x", "target_left_z"}) {
     EXPECT_TRUE(log.HasColumn(column)) << column;
   }

@@ -22,7 +22,7 @@ namespace {
 void WriteSyntheticRun(const std::string& dir, bool with_summary = true) {
   constexpr double kDa = 0.05, kDb = 0.01, kGain = 400.0;
   CsvLogWriter log(dir + "/log.csv",
-                   LogSchema({"t_ns", "tick", "d_m", "force_n", "f_d", "zone", "closest_a", "closest_b",
+                   LogSchema({"t_ns", "tick", "d_m", "force_mps", "f_d", "zone", "closest_a", "closest_b",
                               "err_right_m", "err_left_m", "target_right_x", "true_right_x"}));
   for (int tick = 0; tick < 1200; ++tick) {
     const double t = tick * 0.005;
@@ -96,6 +96,21 @@ TEST(RunPlots, PairSwitchesAreFoundWhereTheUnorderedPairChanges) {
   EXPECT_EQ(switches[0].to, "forearm_l / forearm_r");
 }
 
+TEST(RunPlots, Fig7MarksOnlyTheSwitchesBelowDa) {
+  testing::ScratchDir dir;
+  const LogTable log = ParseCsvLog(
+      "t_ns,d_m,force_mps,f_d,closest_a,closest_b\n"
+      "0,0.20,0,0,chest,thigh_r\n"
+      "5000000,0.19,0,0,hand_r,hand_l\n"          // green zone: not marked
+      "10000000,0.03,0.1,0.33,forearm_r,hand_l\n"  // yellow zone: marked
+      "15000000,0.005,0.35,1,chest,hand_l\n",      // red zone: marked
+      "log.csv");
+  const Figure fig7 = Fig7Figure(log, RunPlotParams{}, "t");
+  ASSERT_EQ(fig7.events.size(), 2u) << "the green-zone switch at 5 ms must not be marked";
+  EXPECT_DOUBLE_EQ(fig7.events[0].x, 0.010);
+  EXPECT_EQ(fig7.events[1].label, "chest / hand_l");
+}
+
 TEST(RunPlots, Fig7HasThreeFilledPanelsAndMarksThePairSwitches) {
   testing::ScratchDir dir;
   WriteSyntheticRun(dir.path().string());
@@ -149,7 +164,7 @@ TEST(RunPlots, DefaultsWithoutSummaryAndClearErrors) {
   }
   EXPECT_THROW(PlotRun(dir.File("no-such-run")), std::runtime_error);
   const LogTable no_force = ParseCsvLog("t_ns,tick,d_m\n0,0,0.1\n", "log.csv");
-  EXPECT_THROW(Fig7Figure(no_force, params, "t"), std::runtime_error) << "force_n is required";
+  EXPECT_THROW(Fig7Figure(no_force, params, "t"), std::runtime_error) << "force_mps is required";
 }
 
 TEST(Figure, RejectsEmptyFiguresAndMismatchedSeries) {

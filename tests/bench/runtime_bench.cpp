@@ -84,7 +84,7 @@ BENCHMARK_CAPTURE(BM_LoopLateness200Hz, sched_fifo, true)->Iterations(1)->Unit(b
 
 // The 8 columns of the Fig. 7 contract plus 32 more doubles: the width of a full run log.
 LogSchema WideSchema() {
-  std::vector<std::string> columns = {"t_ns", "tick", "d_m", "force_n", "f_d", "zone", "closest_a", "closest_b"};
+  std::vector<std::string> columns = {"t_ns", "tick", "d_m", "force_mps", "f_d", "zone", "closest_a", "closest_b"};
   for (int i = 0; i < 32; ++i) columns.push_back("q" + std::to_string(i));
   return LogSchema(columns);
 }

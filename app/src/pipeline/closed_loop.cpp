@@ -136,7 +136,7 @@ void ClosedLoop::Tick(std::int64_t tick, std::int64_t t_ns, std::int64_t start_n
 }
 
 std::vector<std::string> ClosedLoop::LogColumns(bool with_truth) const {
-  std::vector<std::string> columns = {"t_ns", "tick", "d_m", "force_n", "f_d", "zone", "closest_a", "closest_b",
+  std::vector<std::string> columns = {"t_ns", "tick", "d_m", "force_mps", "f_d", "zone", "closest_a", "closest_b",
                                       "err_right_m", "err_left_m"};
   std::vector<const char*> points = {"hand", "target", "reference"};
   if (with_truth) points.push_back("true");

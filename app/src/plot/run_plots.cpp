@@ -76,8 +76,8 @@ Figure Fig7Figure(const LogTable& log, const RunPlotParams& params, const std::s
   const std::vector<double> t_s = SecondsFromStart(log);
   Figure figure{.title = title, .x_label = "t [s]"};
 
-  Panel force{.y_label = "F [N]"};
-  force.series.push_back({.label = "virtual force F", .x = t_s, .y = log.Doubles("force_n"),
+  Panel force{.y_label = "F [m/s]"};
+  force.series.push_back({.label = "virtual force F", .x = t_s, .y = log.Doubles("force_mps"),
                           .color = kVermillion});
   force.references.push_back({.y = 0.0, .color = kGrey, .style = LineStyle::kSolid});
   figure.panels.push_back(std::move(force));
@@ -97,8 +97,13 @@ Figure Fig7Figure(const LogTable& log, const RunPlotParams& params, const std::s
   blend.series.push_back({.label = "blending f(d)", .x = t_s, .y = log.Doubles("f_d"), .color = kGreen});
   figure.panels.push_back(std::move(blend));
 
+  // Only switches in the yellow or red zone change what avoidance does; the closest pair of
+  // a green-zone tick has no effect, so marking it would only clutter the figure.
   if (log.HasColumn("closest_a") && log.HasColumn("closest_b")) {
-    for (const PairSwitch& s : FindPairSwitches(log)) figure.events.push_back({.x = s.t_s, .label = s.to});
+    const std::vector<double> d_m = log.Doubles("d_m");
+    for (const PairSwitch& s : FindPairSwitches(log)) {
+      if (d_m[s.row] < params.d_a_m) figure.events.push_back({.x = s.t_s, .label = s.to});
+    }
   }
   return figure;
 }

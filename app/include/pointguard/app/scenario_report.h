@@ -2,9 +2,8 @@
 // The I/O side of `pointguard scenario` and `pointguard demo`: runs robot_sim scenarios and
 // writes OUT/log.csv (one row per control tick) and OUT/summary.json.
 //
-// log.csv columns (the contract `pointguard plot` reads): t_ns, tick, d_m, force_n (the
-// virtual force F = k (d_a - d) of Eq. 3; with k in 1/s its unit is m/s, the column keeps the
-// contract's name), f_d, zone, closest_a, closest_b, err_right_m, err_left_m, then
+// log.csv columns (the contract `pointguard plot` reads): t_ns, tick, d_m, force_mps (the
+// virtual force F = k (d_a - d) of Eq. 3; with k in 1/s it is a separation speed), f_d, zone, closest_a, closest_b, err_right_m, err_left_m, then
 // hand_{right,left}_{x,y,z}, target_*, reference_*, yellow_pairs, avoid_rows, filter_active,
 // filter_correction, gaze_clearance_m, gaze_{right,left}_on, q_<joint> and qdot_<joint>.
 // Every value is a deterministic function of the inputs (no wall-clock times), so two

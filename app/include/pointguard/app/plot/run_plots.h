@@ -5,7 +5,8 @@
 //   t_ns      int64 [ns]  tick time
 //   tick      int64       tick index
 //   d_m       [m]         distance of the closest segment pair
-//   force_n   [N]         virtual force F of collision avoidance (Eq. 4)
+//   force_mps [m/s]       virtual force F = k (d_a - d) of collision avoidance (Eq. 3), a
+//                         separation speed at the velocity level
 //   f_d       [1]         blending coefficient f(d) in [0, 1] (Eq. 14)
 //   zone      text/int    zone of d (not needed by the plots)
 //   closest_a, closest_b  text: segment names of the closest pair (optional: pair switches)
@@ -41,8 +42,9 @@ struct PairSwitch {
 };
 std::vector<PairSwitch> FindPairSwitches(const LogTable& log);
 
-// Fig. 7: F over time; d with d_a, d_b and the zones; f(d); closest-pair switches marked.
-// Throws std::runtime_error naming the file when t_ns, d_m, force_n or f_d is missing.
+// Fig. 7: F over time; d with d_a, d_b and the zones; f(d); the closest-pair switches that
+// happen below d_a marked.
+// Throws std::runtime_error naming the file when t_ns, d_m, force_mps or f_d is missing.
 Figure Fig7Figure(const LogTable& log, const RunPlotParams& params, const std::string& title);
 // nullopt when the log has no err_right_m / err_left_m (resp. no target_<s>/true_<s> pair).
 std::optional<Figure> HandErrorFigure(const LogTable& log, const std::string& title);
