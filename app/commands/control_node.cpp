@@ -63,6 +63,9 @@ const bool kRegistered = pointguard::app::RegisterCommand(
                      "the gaze-line capsules that keep the arms out of the cameras' view: on or off")
           ->check(CLI::IsMember({"on", "off"}))
           ->capture_default_str();
+      cmd.add_flag("--head-cameras", opts->node.head_cameras,
+                   "the targets are tag cards seen by the robot's head cameras (perception-node --sim): "
+                   "pointing defaults as in 'run --sim' (gaze capsule from the tag size, upright torso)");
       cmd.add_option("--fifo-priority", opts->node.realtime.fifo_priority,
                      "SCHED_FIFO priority of the control thread, when permitted")
           ->check(CLI::Range(1, 99))

@@ -34,3 +34,6 @@ pointguard_add_cli_test(dds_control_node_reports_its_loop COMMAND control-node -
 pointguard_add_cli_test(dds_control_node_rejects_an_unknown_policy COMMAND control-node --lost-target wander
   --duration 0.1 --domain 229 WILL_FAIL)
 pointguard_add_cli_test(dds_perception_node_needs_one_source COMMAND perception-node --domain 229 WILL_FAIL)
+pointguard_add_cli_test(dds_control_node_head_cameras COMMAND control-node --duration 0.3 --domain 229
+  --head-cameras --occlusion-avoidance on --model ${PROJECT_SOURCE_DIR}/robot_sim/models/humanoid.yaml
+  PASS_REGEX "control-node: ticks=[1-9][0-9]* .*invalid_steps=0")

@@ -11,10 +11,13 @@
 
 #include "pointguard/app/dds/controller_samples.h"
 #include "pointguard/app/dds/lost_target.h"
+#include "pointguard/app/pipeline/pointing.h"
 #include "pointguard/app/runtime/periodic_thread.h"
 #include "pointguard/app/runtime/stop_signal.h"
 #include "pointguard/app/spsc_queue.h"
 #include "pointguard/control/controller.h"
+#include "pointguard/control/kinematics.h"
+#include "pointguard/robot_sim/head_rig.h"
 #include "pointguard/robot_sim/kinematic_sim.h"
 #include "pointguard/robot_sim/robot_model_file.h"
 #include "pointguard/robot_sim/target_motion.h"
@@ -70,7 +73,14 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
   const std::filesystem::path model_path =
       options.model.empty() ? robot_sim::DefaultRobotModelPath() : options.model;
   const control::RobotModel model = robot_sim::LoadRobotModel(model_path);
-  const control::ControllerConfig config = control::ControllerConfig::FromModel(model);
+  control::ControllerConfig config = control::ControllerConfig::FromModel(model);
+  if (options.head_cameras) {
+    // The cards perception-node --sim renders, seen by the head rig at the initial posture.
+    const datasets::TargetsDescription cards{"tag36h11", 0.08, {{0, datasets::Hand::kRight}, {1, datasets::Hand::kLeft}}};
+    control::KinematicsWorkspace ws(model);
+    control::ForwardKinematics(model, InitialPosture(model), ws);
+    ApplyPointingDefaults(cards, robot_sim::HumanoidHeadRig(640, 480, 10.0, model, ws), true, config);
+  }
   control::Controller controller(model, config);
   controller.SetGazeCapsulesEnabled(options.occlusion_avoidance);
   robot_sim::KinematicSim sim(model, config.dt);

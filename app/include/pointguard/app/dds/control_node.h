@@ -42,6 +42,10 @@ struct ControlNodeOptions {
   // The gaze-line capsules that keep the arms out of the cameras' view of the targets (the
   // controller's default: off); Commands switch them at run time.
   bool occlusion_avoidance = false;
+  // The targets are tag cards seen by the robot's own head cameras (perception-node --sim):
+  // the controller takes `run`'s pointing defaults for them (ApplyPointingDefaults: gaze
+  // capsule sized from the tag and the baseline, upright torso so the cards stay in view).
+  bool head_cameras = false;
   RealtimeOptions realtime;     // SCHED_FIFO and mlockall of the control thread, when permitted
 };
 
