@@ -16,6 +16,7 @@ function(pointguard_add_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main pointguard::warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # "support/scratch_dir.h"
   target_compile_definitions(${name} PRIVATE
     POINTGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     POINTGUARD_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -15,7 +15,7 @@
 #include "dds_state_watch.h"
 #include "dds_test_support.h"
 #include "pointguard/app/generate/dataset_generator.h"
-#include "runtime_scratch_dir.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::app::dds {
 namespace {
@@ -31,7 +31,7 @@ double Number(const std::string& report, const std::string& key) {
 TEST(DdsDeployment, ControlNodeFollowsThePerceptionNodeReturnsToRestWhenItDiesAndResumes) {
   ASSERT_TRUE(std::filesystem::exists(testing::PointguardBinary()))
       << "build the pointguard binary first: " << testing::PointguardBinary();
-  const app::testing::ScratchDir scratch;
+  const pointguard::testing::ScratchDir scratch;
   GenerateOptions generate;
   generate.scenario = "static";  // target 0 (right hand) at (0.70, -0.14, 0.86) in B
   generate.out = scratch.path() / "dataset";

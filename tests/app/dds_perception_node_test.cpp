@@ -21,7 +21,7 @@
 #include "pointguard/app/pipeline/sim_world.h"
 #include "pointguard/datasets/euroc_dataset.h"
 #include "pointguard/robot_sim/target_motion.h"
-#include "runtime_scratch_dir.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::app::dds {
 namespace {
@@ -55,7 +55,7 @@ std::optional<Eigen::Vector3d> Latest(const std::vector<TargetsSample>& messages
 }
 
 TEST(DdsPerceptionNode, CameraSourceOnImageSequencesPublishesTheTargetsWhereTheyAre) {
-  const app::testing::ScratchDir scratch;
+  const pointguard::testing::ScratchDir scratch;
   GenerateOptions generate;
   generate.scenario = "static";
   generate.out = scratch.path() / "dataset";

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "pointguard/app/pipeline/run_pipeline.h"
-#include "runtime_scratch_dir.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::app {
 namespace {
@@ -39,14 +39,14 @@ std::string ErrorOf(const RunOptions& o) {
 }
 
 TEST(PipelineBadInput, MissingConfigFileIsNamedAndNothingRuns) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   const RunOptions o = ShortSim(dir.File("out"), dir.File("absent.yaml"));
   EXPECT_EQ(ErrorOf(o), dir.File("absent.yaml") + ": the config file does not exist");
   EXPECT_FALSE(fs::exists(dir.File("out/log.csv")));
 }
 
 TEST(PipelineBadInput, CorruptConfigFileNamesTheFileAndNothingRuns) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   std::ofstream(dir.File("corrupt.yaml")) << "controller: {d_a: 0.04\nsim: [\n";
   const std::string error = ErrorOf(ShortSim(dir.File("out"), dir.File("corrupt.yaml")));
   EXPECT_EQ(error.rfind(dir.File("corrupt.yaml"), 0), 0u) << "the message must start with the file: " << error;
@@ -54,7 +54,7 @@ TEST(PipelineBadInput, CorruptConfigFileNamesTheFileAndNothingRuns) {
 }
 
 TEST(PipelineBadInput, UnknownConfigFieldIsNamed) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   std::ofstream(dir.File("unknown.yaml")) << "controller:\n  gaze_radious: 0.05\n";
   const std::string error = ErrorOf(ShortSim(dir.File("out"), dir.File("unknown.yaml")));
   EXPECT_NE(error.find("gaze_radious"), std::string::npos) << error;
@@ -62,7 +62,7 @@ TEST(PipelineBadInput, UnknownConfigFieldIsNamed) {
 }
 
 TEST(PipelineBadInput, ConfigFileWinsOverTheDerivedPointingParameters) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   std::ofstream(dir.File("capsule.yaml")) << "controller:\n  gaze_radius: 0.05\n  grasp_radius: 0.15\n";
   std::ostringstream console;
   const nlohmann::json with_file = RunPipeline(ShortSim(dir.File("a"), dir.File("capsule.yaml")), console);

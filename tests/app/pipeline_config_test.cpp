@@ -7,7 +7,7 @@
 #include <string>
 
 #include "pointguard/app/pipeline/run_config.h"
-#include "runtime_scratch_dir.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::app {
 namespace {
@@ -79,7 +79,7 @@ TEST(PipelineConfig, CorruptYamlNamesTheFileAndLine) {
 
 TEST(PipelineConfig, MissingFileIsNamed) {
   RunConfig config;
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   const std::string path = dir.File("absent.yaml");
   try {
     ApplyRunConfigFile(path, config);

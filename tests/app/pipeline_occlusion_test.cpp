@@ -13,7 +13,7 @@
 #include "pointguard/app/pipeline/run_pipeline.h"
 #include "pointguard/robot_sim/head_rig.h"
 #include "pointguard/robot_sim/stereo_renderer.h"
-#include "runtime_scratch_dir.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::app {
 namespace {
@@ -113,7 +113,7 @@ RunOptions DemoScenario(const std::string& out, bool occlusion_avoidance) {
 }
 
 TEST(PipelineOcclusion, AvoidanceKeepsEveryTargetVisibleWhereTheArmsOtherwiseHideThem) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   std::ostringstream console;
   const nlohmann::json on = RunPipeline(DemoScenario(dir.File("on"), true), console);
   const nlohmann::json off = RunPipeline(DemoScenario(dir.File("off"), false), console);

@@ -19,7 +19,7 @@
 #include "pointguard/app/record/csv_reader.h"
 #include "pointguard/app/record/replay.h"
 #include "pointguard/app/record/summary.h"
-#include "runtime_scratch_dir.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::app {
 namespace {
@@ -30,7 +30,7 @@ const bool kRunReplay = RegisterRunReplay();
 
 TEST(PipelineRealtime, SimRunsAt200HzAndReplaysBitForBitFromItsInputs) {
   ASSERT_TRUE(kRunReplay);
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   RunOptions o;
   o.source = SourceKind::kSim;
   o.input = "static";
@@ -54,7 +54,7 @@ TEST(PipelineRealtime, SimRunsAt200HzAndReplaysBitForBitFromItsInputs) {
 
 // The CLI as a child process, stopped by SIGINT after a second of real time.
 TEST(PipelineRealtime, SigintMidRunLeavesValidOutputs) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   const std::string binary = std::string(POINTGUARD_BINARY_DIR) + "/bin/pointguard";
   ASSERT_TRUE(fs::exists(binary)) << binary;
   const std::string out = dir.File("run");

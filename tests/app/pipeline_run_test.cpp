@@ -18,7 +18,7 @@
 #include "pointguard/app/record/csv_reader.h"
 #include "pointguard/app/record/log_compare.h"
 #include "pointguard/app/record/summary.h"
-#include "runtime_scratch_dir.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::app {
 namespace {
@@ -61,7 +61,7 @@ const fs::path& SmallDataset() {
 }
 
 TEST(PipelineRun, SimLockstepIsBitIdenticalAndWritesEveryOutput) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   std::ostringstream console;
   RunOptions a = SimRun(dir.File("a"), 1.5);
   a.video = true;
@@ -95,7 +95,7 @@ TEST(PipelineRun, SimLockstepIsBitIdenticalAndWritesEveryOutput) {
 }
 
 TEST(PipelineRun, SimTracksTheTargetsAndTheHeadFollowsThem) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   std::ostringstream console;
   const nlohmann::json s = RunPipeline(SimRun(dir.File("run"), 3.0), console);
   // Perception issue's bounds: the 10 Hz tracker within a few centimetres of the truth.
@@ -110,7 +110,7 @@ TEST(PipelineRun, SimTracksTheTargetsAndTheHeadFollowsThem) {
 }
 
 TEST(PipelineRun, DatasetRunIsDeterministicAndMatchesTheGroundTruth) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   std::ostringstream console;
   RunOptions o;
   o.source = SourceKind::kDataset;
@@ -129,7 +129,7 @@ TEST(PipelineRun, DatasetRunIsDeterministicAndMatchesTheGroundTruth) {
 }
 
 TEST(PipelineRun, CameraReadsAnImageSequenceAndAVideoFile) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   const fs::path mav0 = SmallDataset() / "mav0";
   const LogTable index = ReadCsvLog((mav0 / "cam0" / "data.csv").string());
   cv::VideoWriter left_video(dir.File("left.avi"), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, cv::Size(640, 480), false);
@@ -169,7 +169,7 @@ TEST(PipelineRun, CameraReadsAnImageSequenceAndAVideoFile) {
 }
 
 TEST(PipelineRun, MissingDatasetIsNamed) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   RunOptions o;
   o.source = SourceKind::kDataset;
   o.input = dir.File("no-such-dataset");
@@ -184,7 +184,7 @@ TEST(PipelineRun, MissingDatasetIsNamed) {
 }
 
 TEST(PipelineRun, CameraThatCannotOpenIsNamed) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   RunOptions o;
   o.source = SourceKind::kCamera;
   o.input = dir.File("absent_left.avi") + "," + dir.File("absent_right.avi");
@@ -201,7 +201,7 @@ TEST(PipelineRun, CameraThatCannotOpenIsNamed) {
 }
 
 TEST(PipelineRun, BadConfigFieldStopsTheRunBeforeItStarts) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   std::ofstream(dir.File("bad.yaml")) << "controller:\n  task_gain: fast\n";
   RunOptions o = SimRun(dir.File("out"), 1.0);
   o.config_file = dir.File("bad.yaml");
@@ -218,7 +218,7 @@ TEST(PipelineRun, BadConfigFieldStopsTheRunBeforeItStarts) {
 // Perception stalls for 1.5 s mid-run (the dataset has no frames then): the controller keeps
 // its 5 ms ticks, the targets go lost after lost_after_s and the hands hold their last goals.
 TEST(PipelineRun, PerceptionStallKeepsTheControlRateAndHoldsTheLostTargets) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   const fs::path copy = dir.path() / "gap";
   fs::copy(SmallDataset(), copy, fs::copy_options::recursive);
   const std::int64_t t0 = ReadCsvLog((copy / "mav0/cam0/data.csv").string()).Int64s("#timestamp [ns]").front();

@@ -12,7 +12,7 @@
 #include "pointguard/app/plot/run_plots.h"
 #include "pointguard/app/record/csv_writer.h"
 #include "pointguard/app/record/summary.h"
-#include "runtime_scratch_dir.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::app {
 namespace {
@@ -97,7 +97,7 @@ TEST(RunPlots, PairSwitchesAreFoundWhereTheUnorderedPairChanges) {
 }
 
 TEST(RunPlots, Fig7MarksOnlyTheSwitchesBelowDa) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   const LogTable log = ParseCsvLog(
       "t_ns,d_m,force_mps,f_d,closest_a,closest_b\n"
       "0,0.20,0,0,chest,thigh_r\n"
@@ -112,7 +112,7 @@ TEST(RunPlots, Fig7MarksOnlyTheSwitchesBelowDa) {
 }
 
 TEST(RunPlots, Fig7HasThreeFilledPanelsAndMarksThePairSwitches) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   WriteSyntheticRun(dir.path().string());
   const std::vector<std::string> written = PlotRun(dir.path().string());
   ASSERT_EQ(written.size(), 3u) << "fig7, hand_error and targets";
@@ -146,7 +146,7 @@ TEST(RunPlots, Fig7HasThreeFilledPanelsAndMarksThePairSwitches) {
 }
 
 TEST(RunPlots, DefaultsWithoutSummaryAndClearErrors) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   WriteSyntheticRun(dir.path().string(), /*with_summary=*/false);
   const RunPlotParams params = ReadRunPlotParams(dir.path().string());
   EXPECT_EQ(params.d_a_m, 0.04);

@@ -19,7 +19,7 @@
 #include "pointguard/app/record/summary.h"
 #include "pointguard/app/record/video_writer.h"
 #include "runtime_alloc_counter.h"
-#include "runtime_scratch_dir.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::app {
 namespace {
@@ -73,7 +73,7 @@ TEST(LogSchema, RejectsDuplicateEmptyAndSpecialNames) {
 }
 
 TEST(CsvLogWriter, WritesHeaderAndRowsThatReadBackByName) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   const std::string path = dir.File("log.csv");
   {
     CsvLogWriter log(path, LogSchema({"t_ns", "tick", "d_m", "closest_a", "note"}));
@@ -106,7 +106,7 @@ TEST(CsvLogWriter, WritesHeaderAndRowsThatReadBackByName) {
 }
 
 TEST(CsvLogWriter, TooLongTextIsCutAndCounted) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   CsvLogWriter log(dir.File("log.csv"), LogSchema({"name"}));
   log.BeginRow()->Set(0, std::string(LogRow::kMaxText + 5, 'x'));
   log.CommitRow();
@@ -125,7 +125,7 @@ TEST(CsvLogWriter, UnwritablePathNamesTheFile) {
 }
 
 TEST(ThreadedCsvLogWriter, WritesTheSameBytesAsTheSynchronousWriter) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   const LogSchema schema({"t_ns", "tick", "d_m", "closest_a"});
   const auto fill = [](LogRow* row, int tick) {
     row->Set(0, std::int64_t{5'000'000} * tick);
@@ -165,7 +165,7 @@ TEST(ThreadedCsvLogWriter, WritesTheSameBytesAsTheSynchronousWriter) {
 }
 
 TEST(ThreadedCsvLogWriter, AFullQueueDropsAndCountsInsteadOfBlocking) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   ThreadedCsvLogWriter log(dir.File("log.csv"), LogSchema({"tick"}), 4);
   int accepted = 0;
   // Faster than any writer thread drains: at most the capacity plus what it drained.
@@ -207,7 +207,7 @@ TEST(CsvReader, ReportsRaggedRowsWithTheirLine) {
 }
 
 TEST(Summary, JsonFileRoundTripsAndCarriesRuntimeBlocks) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   LoopStats stats;
   stats.ticks = 10;
   stats.deadline_misses = 1;
@@ -235,7 +235,7 @@ TEST(Summary, JsonFileRoundTripsAndCarriesRuntimeBlocks) {
 }
 
 TEST(Mp4Writer, AShortVideoReadsBackWithEveryFrame) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   const std::string path = dir.File("stereo.mp4");
   constexpr int kFrames = 25;
   {

@@ -9,7 +9,7 @@
 #include "pointguard/app/record/log_compare.h"
 #include "pointguard/app/record/replay.h"
 #include "pointguard/app/record/summary.h"
-#include "runtime_scratch_dir.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::app {
 namespace {
@@ -75,7 +75,7 @@ void CopyLog(const ReplayRequest& request, bool perturb) {
 const bool kExact = RegisterReplayKind("test_exact", [](const ReplayRequest& r) { CopyLog(r, false); });
 const bool kPerturbed = RegisterReplayKind("test_perturbed", [](const ReplayRequest& r) { CopyLog(r, true); });
 
-std::string MakeRun(const testing::ScratchDir& dir, const std::string& kind) {
+std::string MakeRun(const pointguard::testing::ScratchDir& dir, const std::string& kind) {
   const std::string run = dir.File("run");
   std::filesystem::create_directories(run);
   std::filesystem::copy_file(kData + "/run/log.csv", run + "/log.csv");
@@ -85,7 +85,7 @@ std::string MakeRun(const testing::ScratchDir& dir, const std::string& kind) {
 
 TEST(RunReplay, ReRunsThroughTheRegisteredKindAndChecks) {
   ASSERT_TRUE(kExact && kPerturbed);
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   std::ostringstream out;
   EXPECT_EQ(RunReplay({.run_dir = MakeRun(dir, "test_exact"), .check = true}, out), 0) << out.str();
   EXPECT_TRUE(std::filesystem::exists(dir.File("run/replay/log.csv"))) << "default output RUN_DIR/replay";
@@ -93,7 +93,7 @@ TEST(RunReplay, ReRunsThroughTheRegisteredKindAndChecks) {
 }
 
 TEST(RunReplay, ADifferingReRunFailsTheCheckAtItsFirstTick) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   std::ostringstream out;
   const std::string run = MakeRun(dir, "test_perturbed");
   EXPECT_EQ(RunReplay({.run_dir = run, .check = true, .out_dir = dir.File("again")}, out), 1);
@@ -106,7 +106,7 @@ TEST(RunReplay, ADifferingReRunFailsTheCheckAtItsFirstTick) {
 }
 
 TEST(RunReplay, UnreplayableRunsAreClearErrors) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   std::ostringstream out;
   try {
     RunReplay({.run_dir = kData + "/run", .check = true, .out_dir = dir.File("out")}, out);

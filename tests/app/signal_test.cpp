@@ -10,7 +10,7 @@
 #include "pointguard/app/record/csv_writer.h"
 #include "pointguard/app/runtime/clock.h"
 #include "pointguard/app/runtime/periodic_loop.h"
-#include "runtime_scratch_dir.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::app {
 namespace {
@@ -57,7 +57,7 @@ TEST(StopSignalDeathTest, ASecondSignalKillsAStuckRun) {
 // A real-time loop that records every tick is stopped by SIGTERM from another thread: the
 // loop returns, and every row committed before the stop is in the file.
 TEST(StopSignal, ASignalMidRunStopsTheLoopAndKeepsEveryRecordedRow) {
-  testing::ScratchDir dir;
+  pointguard::testing::ScratchDir dir;
   ClearStop();
   ScopedStopHandlers handlers;
   const pthread_t loop_thread = pthread_self();

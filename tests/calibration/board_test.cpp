@@ -4,12 +4,12 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "scratch_dir.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::calibration {
 namespace {
 
-using testing::ScratchDir;
+using pointguard::testing::ScratchDir;
 
 // Detecting the board in its own printable image must find every point where
 // RenderedPixel says it is.

@@ -14,12 +14,12 @@
 #include "pointguard/calibration/board.h"
 #include "pointguard/calibration/camera_info.h"
 #include "pointguard/calibration/sensor_yaml.h"
-#include "scratch_dir.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::calibration {
 namespace {
 
-using testing::ScratchDir;
+using pointguard::testing::ScratchDir;
 
 const std::string kData = "/usr/share/doc/opencv-doc/examples/data";
 

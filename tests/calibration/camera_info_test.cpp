@@ -2,12 +2,12 @@
 
 #include <gtest/gtest.h>
 
-#include "scratch_dir.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::calibration {
 namespace {
 
-using testing::ScratchDir;
+using pointguard::testing::ScratchDir;
 
 // A left camera_info as ROS's camera_calibration (cameracalibrator.py) writes it.
 constexpr const char* kRosLeft = R"(image_width: 640

@@ -7,12 +7,12 @@
 #include <iterator>
 #include <regex>
 
-#include "scratch_dir.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::calibration {
 namespace {
 
-using testing::ScratchDir;
+using pointguard::testing::ScratchDir;
 
 // EuRoC MH_01_easy mav0/cam0/sensor.yaml as the dataset ships it, OpenCV header included.
 const std::filesystem::path kEurocCam0Path =

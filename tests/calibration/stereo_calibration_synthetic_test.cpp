@@ -8,13 +8,13 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "pointguard/calibration/stereo_calibration.h"
-#include "scratch_dir.h"
+#include "support/scratch_dir.h"
 #include "synthetic_views.h"
 
 namespace pointguard::calibration {
 namespace {
 
-using testing::ScratchDir;
+using pointguard::testing::ScratchDir;
 using testing::SyntheticBoardCamera;
 
 StereoRig TrueRig() {

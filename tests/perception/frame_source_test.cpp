@@ -8,12 +8,12 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "scratch_dir.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::perception {
 namespace {
 
-using testing::ScratchDir;
+using pointguard::testing::ScratchDir;
 
 calibration::StereoRig Rig(int width, int height, double rate_hz = 10) {
   calibration::StereoRig rig;

@@ -13,12 +13,12 @@
 #include "pointguard/app/generate/dataset_generator.h"
 #include "pointguard/perception/frame_source.h"
 #include "pointguard/robot_sim/stereo_renderer.h"
-#include "scratch_dir.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::perception {
 namespace {
 
-using testing::ScratchDir;
+using pointguard::testing::ScratchDir;
 
 std::filesystem::path Generate(const std::filesystem::path& dir, const std::string& scenario,
                                double duration_s, double noise = 0, double blur = 0,
