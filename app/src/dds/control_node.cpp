@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "pointguard/app/dds/controller_samples.h"
-#include "pointguard/app/dds/lost_target.h"
+#include "pointguard/app/pipeline/lost_target.h"
 #include "pointguard/app/pipeline/pointing.h"
 #include "pointguard/app/runtime/periodic_thread.h"
 #include "pointguard/app/runtime/stop_signal.h"
@@ -59,9 +59,7 @@ struct NodeEvent {
 
 // The generator's posture (robot_sim::kGeneratePosture over the rest configuration).
 Eigen::VectorXd InitialPosture(const control::RobotModel& model) {
-  Eigen::VectorXd q = model.rest_configuration();
-  for (const auto& [joint, value] : robot_sim::kGeneratePosture) q[model.JointIndex(joint)] = value;
-  return q;
+  return robot_sim::RestWith(model, robot_sim::kGeneratePosture);
 }
 
 }  // namespace

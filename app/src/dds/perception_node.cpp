@@ -66,9 +66,7 @@ class SimInTheLoop {
  private:
   // The generator's posture: what the control node starts in and holds until targets come.
   static Eigen::VectorXd InitialPosture(const control::RobotModel& model) {
-    Eigen::VectorXd q = model.rest_configuration();
-    for (const auto& [joint, value] : robot_sim::kGeneratePosture) q[model.JointIndex(joint)] = value;
-    return q;
+    return robot_sim::RestWith(model, robot_sim::kGeneratePosture);
   }
 
   // Takes the latest rt/joint_states; joints are matched by name, unknown names ignored.

@@ -66,13 +66,9 @@ struct SyntheticSequence::Impl {
     Validate(o);
     // The robot at its generation posture: cameras on its head, its body as occluders.
     control::KinematicsWorkspace ws(model);
-    Eigen::VectorXd q = model.rest_configuration();
     const bool occluded = o.scenario == "occluded";
-    if (occluded) {
-      for (const auto& [joint, value] : robot_sim::kOccludedPosture) q[model.JointIndex(joint)] = value;
-    } else {
-      for (const auto& [joint, value] : robot_sim::kGeneratePosture) q[model.JointIndex(joint)] = value;
-    }
+    const Eigen::VectorXd q = occluded ? robot_sim::RestWith(model, robot_sim::kOccludedPosture)
+                                       : robot_sim::RestWith(model, robot_sim::kGeneratePosture);
     control::ForwardKinematics(model, q, ws);
     rig = robot_sim::HumanoidHeadRig(o.width_px, o.height_px, o.rate_hz, model, ws);
     const Eigen::Vector3d p_BC = 0.5 * (rig.X_BC0.translation() + rig.X_BC1.translation());

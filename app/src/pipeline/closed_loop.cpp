@@ -5,7 +5,6 @@
 #include <limits>
 #include <string>
 
-#include "pointguard/control/kinematics.h"
 
 namespace pointguard::app {
 namespace {
@@ -29,16 +28,12 @@ const char* ShortState(perception::TrackState state) {
 ClosedLoop::ClosedLoop(const control::RobotModel& model, const control::ControllerConfig& config,
                        const perception::TrackerSettings& tracking, const Eigen::VectorXd& q0,
                        bool gaze_capsules, const std::optional<robot_sim::WalkCommand>& walk)
-    : model_(model), controller_(model, config), tracking_(tracking), sim_(model, config.dt) {
+    : model_(model), controller_(model, config), tracking_(tracking), sim_(model, config.dt),
+      lost_response_(model, config, tracking.lost_policy) {
   sim_.Reset(q0);
   q_stepped_ = sim_.q();
   controller_.SetGazeCapsulesEnabled(gaze_capsules);
   if (walk) walking_.emplace(model, *walk);
-  control::KinematicsWorkspace ws(model);
-  control::ForwardKinematics(model, model.rest_configuration(), ws);
-  const control::BodyPoint& right = model.points()[static_cast<std::size_t>(model.PointIndex(config.right_tip))];
-  const control::BodyPoint& left = model.points()[static_cast<std::size_t>(model.PointIndex(config.left_tip))];
-  p_W_rest_hand_ = {ws.PointInWorld(right), ws.PointInWorld(left)};
   track_state_.fill(perception::TrackState::kLost);
   metrics_.min_distance_m = kInf;
   metrics_.min_gaze_clearance_m = kInf;
@@ -73,9 +68,10 @@ void ClosedLoop::UpdateStaleness(std::int64_t t_ns) {
 }
 
 void ClosedLoop::ApplyLostPolicy(std::size_t h) {
-  // kHoldLast: the last goal stays; a target never seen leaves the initial posture.
-  if (tracking_.lost_policy == perception::LostTargetPolicy::kReturnToRest && last_.tracks[h].initialized) {
-    controller_.SetTarget(control::kHands[h], p_W_rest_hand_[h]);
+  // A target never seen leaves the initial posture whatever the policy.
+  if (!last_.tracks[h].initialized) return;
+  if (const Eigen::Vector3d* p_W_goal = lost_response_.GoalWhenLost(control::kHands[h])) {
+    controller_.SetTarget(control::kHands[h], *p_W_goal);
   }
 }
 

@@ -60,9 +60,7 @@ std::string Exact(double value) {
 
 // The robot's posture at the start: rest, head tilted down to the workspace (as `generate`).
 Eigen::VectorXd InitialPosture(const control::RobotModel& model) {
-  Eigen::VectorXd q = model.rest_configuration();
-  for (const auto& [joint, value] : robot_sim::kGeneratePosture) q[model.JointIndex(joint)] = value;
-  return q;
+  return robot_sim::RestWith(model, robot_sim::kGeneratePosture);
 }
 
 // A copy of the robot's joint values, fixed size, for the hand-off to the capture thread.

@@ -19,6 +19,8 @@
 
 #include <Eigen/Geometry>
 
+#include "pointguard/control/robot_model.h"
+
 namespace pointguard::robot_sim {
 
 // Joint values [rad] (over the model's rest configuration) for the robot while a dataset is
@@ -28,6 +30,15 @@ inline constexpr std::array<std::pair<std::string_view, double>, 1> kGeneratePos
 // The occluded scenario adds a right arm reaching forward towards the image centre.
 inline constexpr std::array<std::pair<std::string_view, double>, 4> kOccludedPosture{{
     {"head_tilt", 0.35}, {"r_shoulder_pitch", -1.2}, {"r_shoulder_roll", 0.35}, {"r_elbow", -0.3}}};
+
+// The model's rest configuration with `joints` (name, value [rad]) set, e.g. kGeneratePosture.
+template <std::size_t N>
+Eigen::VectorXd RestWith(const control::RobotModel& model,
+                         const std::array<std::pair<std::string_view, double>, N>& joints) {
+  Eigen::VectorXd q = model.rest_configuration();
+  for (const auto& [joint, value] : joints) q[model.JointIndex(joint)] = value;
+  return q;
+}
 
 class TargetMotion {
  public:

@@ -20,6 +20,7 @@
 
 #include <Eigen/Geometry>
 
+#include "pointguard/app/pipeline/lost_target.h"
 #include "pointguard/app/record/log_row.h"
 #include "pointguard/app/runtime/latency_stats.h"
 #include "pointguard/control/controller.h"
@@ -97,7 +98,7 @@ class ClosedLoop {
   perception::TrackerSettings tracking_;
   robot_sim::KinematicSim sim_;
   std::optional<robot_sim::WalkingPattern> walking_;
-  std::array<Eigen::Vector3d, control::kNumHands> p_W_rest_hand_;  // return_to_rest goals
+  LostTargetResponse lost_response_;
   Eigen::VectorXd q_stepped_;
   std::array<perception::TrackState, control::kNumHands> track_state_{};
   std::array<std::optional<Eigen::Vector3d>, control::kNumHands> p_W_true_{};

@@ -1,7 +1,7 @@
 #pragma once
 // What a controller does with a hand whose target is lost: perception::LostTargetPolicy,
-// for every loop that feeds a controller from perception (the control node here; the
-// in-process ClosedLoop follows the same rule).
+// shared by every loop that feeds a controller from perception: the in-process ClosedLoop
+// and the DDS control node.
 //
 //   hold_last       the hand keeps its last goal (the default: a vision drop-out then moves
 //                   nothing the operator did not see move);
@@ -16,7 +16,7 @@
 #include "pointguard/control/robot_model.h"
 #include "pointguard/perception/tracker.h"
 
-namespace pointguard::app::dds {
+namespace pointguard::app {
 
 class LostTargetResponse {
  public:
@@ -40,4 +40,4 @@ class LostTargetResponse {
   std::array<Eigen::Vector3d, control::kNumHands> p_W_rest_;  // right, left
 };
 
-}  // namespace pointguard::app::dds
+}  // namespace pointguard::app

@@ -1,8 +1,8 @@
-#include "pointguard/app/dds/lost_target.h"
+#include "pointguard/app/pipeline/lost_target.h"
 
 #include "pointguard/control/kinematics.h"
 
-namespace pointguard::app::dds {
+namespace pointguard::app {
 
 LostTargetResponse::LostTargetResponse(const control::RobotModel& model, const control::ControllerConfig& config,
                                        perception::LostTargetPolicy policy)
@@ -15,4 +15,4 @@ LostTargetResponse::LostTargetResponse(const control::RobotModel& model, const c
   p_W_rest_ = {tip(config.right_tip), tip(config.left_tip)};
 }
 
-}  // namespace pointguard::app::dds
+}  // namespace pointguard::app
