@@ -33,6 +33,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(CycloneDDS REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(libdeflate REQUIRED IMPORTED_TARGET libdeflate)  # datasets/: the PNG fast path
 
 # pointguard_add_library(FOLDER DEPENDS a b ... [DEFINITIONS X=1 ...]): the library of one top-level folder,
 # pointguard::FOLDER, from FOLDER/src/**.cpp with public headers in FOLDER/include/.

@@ -1,2 +1,2 @@
 # datasets/: ASL/EuRoC stereo dataset reader and writer, ground truth.
-pointguard_add_library(datasets DEPENDS pointguard::calibration yaml-cpp)
+pointguard_add_library(datasets DEPENDS pointguard::calibration yaml-cpp PkgConfig::libdeflate)

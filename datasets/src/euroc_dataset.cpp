@@ -13,6 +13,7 @@
 #include "csv.h"
 #include "pointguard/calibration/apriltag_family.h"
 #include "pointguard/calibration/sensor_yaml.h"
+#include "pointguard/datasets/grey_image.h"
 
 namespace pointguard::datasets {
 
@@ -351,23 +352,24 @@ void EurocReader::ReadInto(std::size_t index, StereoFrame& frame) const {
   frame.index = index;
   frame.left_path = mav0_ / "cam0" / "data" / left_files_[index];
   frame.right_path = mav0_ / "cam1" / "data" / right_files_[index];
+  // Into the frame's own buffers: a caller that reads frame after frame into one StereoFrame
+  // (and keeps no other reference to its images) decodes without allocating.
   const auto load = [&](const fs::path& path, int camera, int line,
-                        const calibration::CameraModel& model) {
-    const std::string where = path.string() + " (" +
-                              (mav0_ / ("cam" + std::to_string(camera)) / "data.csv").string() +
-                              ":" + std::to_string(line) + ")";
-    cv::Mat image = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
-    if (image.empty()) throw std::runtime_error(where + ": cannot read the image");
+                        const calibration::CameraModel& model, cv::Mat& image) {
+    const auto where = [&] {
+      return path.string() + " (" + (mav0_ / ("cam" + std::to_string(camera)) / "data.csv").string() + ":" +
+             std::to_string(line) + ")";
+    };
+    if (!ReadGreyImage(path, image)) throw std::runtime_error(where() + ": cannot read the image");
     const cv::Size expected(model.width_px, model.height_px);
     if (image.size() != expected) {
-      throw std::runtime_error(where + ": image is " + SizeText(image.size()) + ", cam" +
+      throw std::runtime_error(where() + ": image is " + SizeText(image.size()) + ", cam" +
                                std::to_string(camera) + "/sensor.yaml resolution is " +
                                SizeText(expected));
     }
-    return image;
   };
-  frame.left = load(frame.left_path, 0, left_lines_[index], rig_.cam0);
-  frame.right = load(frame.right_path, 1, right_lines_[index], rig_.cam1);
+  load(frame.left_path, 0, left_lines_[index], rig_.cam0, frame.left);
+  load(frame.right_path, 1, right_lines_[index], rig_.cam1, frame.right);
 }
 
 bool EurocReader::Next(StereoFrame& frame) {
