@@ -76,8 +76,12 @@ TEST(Scenario, CatalogListsTheEightExperimentsAndRejectsUnknownNames) {
 // minimum-norm J_y# F is nearly parallel in joint space to the task motion (the CA moves the tip
 // by -0.46 times what the WBM asks, tangential part included) while the CA-nullspace reaching
 // adds about 2 mm/s; the torso meanwhile drifts to its translation limits (nothing opposes it:
-// it moves the hand and the body together). README "scenarios" lists what was tried. Disabled,
-// not loosened, until the controller meets it; run with --gtest_also_run_disabled_tests.
+// it moves the hand and the body together). That drift is the paper's body compensation and puts
+// T on top of the abdomen, where the tilted forearm-hand rod touches with its wrist end first: a
+// search for the tip-optimal posture with clearance, from that trunk pose, leaves the hand 24 mm
+// from P*, so better reaching (task priority, the paper's J_ca#|row y) widens the gap. README
+// "scenarios" lists what was tried. Disabled, not loosened, until the controller meets it; run
+// with --gtest_also_run_disabled_tests.
 TEST(Scenario, DISABLED_TargetInsideBodyStopsAtTheClosestPointOutside) {
   ScenarioRun run(Humanoid(), MakeScenario("target_inside_body", Humanoid()), DefaultConfig());
   run.RunToEnd();
