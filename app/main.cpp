@@ -6,9 +6,11 @@
 #include <CLI/CLI.hpp>
 
 #include "pointguard/app/command.h"
+#include "pointguard/app/runtime/realtime.h"
 
 int main(int argc, char** argv) {
   using pointguard::app::CommandRunner;
+  pointguard::app::ConfigureSteadyStateAllocator();
   CLI::App app{
       "pointguard: a humanoid points at two stereo-tracked targets at 200 Hz without hitting "
       "itself.\nRun `pointguard COMMAND --help` for a command's options."};

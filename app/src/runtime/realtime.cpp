@@ -1,5 +1,6 @@
 #include "pointguard/app/runtime/realtime.h"
 
+#include <malloc.h>
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
@@ -59,6 +60,11 @@ RealtimeReport ApplyRealtime(const RealtimeOptions& options) {
     }
   }
   return report;
+}
+
+void ConfigureSteadyStateAllocator() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum on 64-bit; larger blocks still map
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
 }
 
 void RevertRealtime(const RealtimeReport& report) {

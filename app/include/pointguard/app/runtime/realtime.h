@@ -36,6 +36,14 @@ struct RealtimeReport {
 // Applies the options to the calling thread (SCHED_FIFO) and the process (mlockall).
 RealtimeReport ApplyRealtime(const RealtimeOptions& options);
 
+// glibc malloc for a process that handles the same large buffers frame after frame: blocks up
+// to 32 MiB come from the heap, and up to 256 MiB of freed heap stays mapped instead of being
+// returned to the kernel. By default each ~1-2 MB image or video buffer is unmapped when freed
+// and faulted in page by page when the next frame allocates it again: that was half of a
+// lockstep dataset run with video (bench_pipeline). It is also what a locked-memory real-time
+// loop needs: memory, once touched, stays. Process-wide; call once at start-up.
+void ConfigureSteadyStateAllocator();
+
 // Undoes ApplyRealtime for the calling thread and the process (SCHED_OTHER, munlockall),
 // so a program can drop privileges after the real-time part of a run.
 void RevertRealtime(const RealtimeReport& report);
