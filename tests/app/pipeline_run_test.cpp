@@ -136,7 +136,7 @@ TEST(PipelineRun, CameraReadsAnImageSequenceAndAVideoFile) {
   cv::VideoWriter right_video(dir.File("right.avi"), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, cv::Size(640, 480), false);
   ASSERT_TRUE(left_video.isOpened() && right_video.isOpened());
   for (std::size_t i = 0; i < index.rows(); ++i) {
-    const std::string name = index.Cell(i, 1);
+    const std::string name(index.Cell(i, 1));
     const cv::Mat left = cv::imread((mav0 / "cam0" / "data" / name).string(), cv::IMREAD_GRAYSCALE);
     const cv::Mat right = cv::imread((mav0 / "cam1" / "data" / name).string(), cv::IMREAD_GRAYSCALE);
     char file[64];

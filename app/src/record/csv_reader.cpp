@@ -5,15 +5,10 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <unordered_set>
 
 namespace pointguard::app {
-
-LogTable::LogTable(std::string source, std::vector<std::string> columns,
-                   std::vector<std::string> cells)
-    : source_(std::move(source)), columns_(std::move(columns)), cells_(std::move(cells)) {}
 
 std::optional<std::size_t> LogTable::Find(std::string_view name) const {
   const auto it = std::find(columns_.begin(), columns_.end(), name);
@@ -40,13 +35,13 @@ std::vector<double> LogTable::Doubles(std::string_view name) const {
   const std::size_t column = Index(name);
   std::vector<double> values(rows());
   for (std::size_t r = 0; r < values.size(); ++r) {
-    const std::string& cell = Cell(r, column);
+    const std::string_view cell = Cell(r, column);
     if (cell.empty()) {
       values[r] = std::numeric_limits<double>::quiet_NaN();
       continue;
     }
     const auto value = ParseExactDouble(cell);
-    if (!value) throw std::runtime_error(Where(source_, r, name) + ": '" + cell + "' is not a number");
+    if (!value) throw std::runtime_error(Where(source_, r, name) + ": '" + std::string(cell) + "' is not a number");
     values[r] = *value;
   }
   return values;
@@ -58,7 +53,7 @@ std::vector<std::int64_t> LogTable::Int64s(std::string_view name) const {
   for (std::size_t r = 0; r < values.size(); ++r) {
     const auto value = ParseInt64(Cell(r, column));
     if (!value) {
-      throw std::runtime_error(Where(source_, r, name) + ": '" + Cell(r, column) +
+      throw std::runtime_error(Where(source_, r, name) + ": '" + std::string(Cell(r, column)) +
                                "' is not an integer");
     }
     values[r] = *value;
@@ -69,7 +64,7 @@ std::vector<std::int64_t> LogTable::Int64s(std::string_view name) const {
 std::vector<std::string> LogTable::Texts(std::string_view name) const {
   const std::size_t column = Index(name);
   std::vector<std::string> values(rows());
-  for (std::size_t r = 0; r < values.size(); ++r) values[r] = Cell(r, column);
+  for (std::size_t r = 0; r < values.size(); ++r) values[r] = std::string(Cell(r, column));
   return values;
 }
 
@@ -89,37 +84,61 @@ std::optional<std::int64_t> ParseInt64(std::string_view text) {
   return value;
 }
 
-LogTable ParseCsvLog(std::string_view text, std::string source) {
-  std::vector<std::string> header;
-  std::vector<std::string> cells;
-  std::vector<std::string> fields;
-  std::string field;
+LogTable ParseCsvLog(std::string text_in, std::string source) {
+  LogTable table;
+  table.source_ = std::move(source);
+  table.text_.assign(text_in.begin(), text_in.end());
+  const std::string_view text(table.text_.data(), table.text_.size());
+  std::vector<std::string_view> fields;
+  // The field being read: text[begin, end) while it is a plain run of the file, else `owned`
+  // (after a quote or a stray CR), built as the characters are read.
+  std::size_t begin = 0, end = 0;
+  bool contiguous = true;
+  std::string owned;
   std::size_t line = 1;        // current physical line, for messages
   std::size_t record_line = 1;  // line where the current record started
   bool in_quotes = false;
   bool at_record_start = true;
+  bool header_done = false;
 
+  const auto start_field = [&](std::size_t at) {
+    begin = end = at;
+    contiguous = true;
+    owned.clear();
+  };
+  const auto go_owned = [&] {
+    if (contiguous) owned.assign(text.substr(begin, end - begin));
+    contiguous = false;
+  };
+  const auto end_field = [&] {
+    if (contiguous) {
+      fields.push_back(text.substr(begin, end - begin));
+    } else {
+      fields.push_back(table.unescaped_.emplace_back(std::move(owned)));
+      owned.clear();
+    }
+  };
   const auto end_record = [&] {
-    fields.push_back(std::move(field));
-    field.clear();
-    if (header.empty()) {
-      header = std::move(fields);
-      // About one cell per 12 characters of a numeric log: one allocation instead of ~20.
-      cells.reserve(text.size() / 12);
+    end_field();
+    if (!header_done) {
+      header_done = true;
       std::unordered_set<std::string_view> seen;
-      for (const auto& name : header) {
+      for (const std::string_view name : fields) {
         if (name.empty() || !seen.insert(name).second) {
-          throw std::runtime_error(source + ": line 1: column name '" + name +
+          throw std::runtime_error(table.source_ + ": line 1: column name '" + std::string(name) +
                                    "' is empty or appears twice");
         }
+        table.columns_.emplace_back(name);
       }
+      // About one cell per 12 characters of a numeric log: one allocation instead of ~20.
+      table.cells_.reserve(text.size() / 12);
     } else {
-      if (fields.size() != header.size()) {
-        throw std::runtime_error(source + ": line " + std::to_string(record_line) + ": " +
+      if (fields.size() != table.columns_.size()) {
+        throw std::runtime_error(table.source_ + ": line " + std::to_string(record_line) + ": " +
                                  std::to_string(fields.size()) + " fields, the header has " +
-                                 std::to_string(header.size()));
+                                 std::to_string(table.columns_.size()));
       }
-      for (auto& f : fields) cells.push_back(std::move(f));
+      table.cells_.insert(table.cells_.end(), fields.begin(), fields.end());
     }
     fields.clear();
     at_record_start = true;
@@ -130,60 +149,75 @@ LogTable ParseCsvLog(std::string_view text, std::string source) {
     if (at_record_start) {
       record_line = line;
       at_record_start = false;
+      start_field(i);
     }
     if (in_quotes) {
       if (c == '"') {
         if (i + 1 < text.size() && text[i + 1] == '"') {
-          field += '"';
+          owned += '"';
           ++i;
         } else {
           in_quotes = false;
         }
       } else {
         if (c == '\n') ++line;
-        field += c;
+        owned += c;
       }
       continue;
     }
     switch (c) {
       case '"':
+        go_owned();
         in_quotes = true;
         break;
       case ',':
-        fields.push_back(std::move(field));
-        field.clear();
+        end_field();
+        start_field(i + 1);
         break;
       case '\r':
-        break;  // CRLF line ends
+        // CRLF line ends; a CR anywhere else is dropped from the cell, as before.
+        if (!(i + 1 == text.size() || text[i + 1] == '\n')) go_owned();
+        break;
       case '\n':
         end_record();
         ++line;
         break;
       default: {
-        // A run of plain characters in one append: the log's cells are all plain numbers.
+        // A run of plain characters at once: the log's cells are all plain numbers.
         std::size_t j = i + 1;
         while (j < text.size() && text[j] != ',' && text[j] != '\n' && text[j] != '\r' && text[j] != '"') ++j;
-        field.append(text.data() + i, j - i);
+        if (contiguous && end == i) {
+          end = j;
+        } else {
+          go_owned();
+          owned.append(text.data() + i, j - i);
+        }
         i = j - 1;
       }
     }
   }
   if (in_quotes) {
-    throw std::runtime_error(source + ": line " + std::to_string(record_line) +
+    throw std::runtime_error(table.source_ + ": line " + std::to_string(record_line) +
                              ": a quoted field is not closed");
   }
   if (!at_record_start) end_record();  // last line without '\n'
-  if (header.empty()) throw std::runtime_error(source + ": empty file, expected a header line");
-  return LogTable(std::move(source), std::move(header), std::move(cells));
+  if (!header_done) throw std::runtime_error(table.source_ + ": empty file, expected a header line");
+  return table;
 }
 
 LogTable ReadCsvLog(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open for reading");
-  std::ostringstream content;
-  content << in.rdbuf();
-  if (in.bad()) throw std::runtime_error(path + ": read failed");
-  return ParseCsvLog(content.str(), path);
+  std::string content;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size > 0) {
+    content.resize(static_cast<std::size_t>(size));
+    in.read(content.data(), size);
+  }
+  if (in.bad() || (size > 0 && in.gcount() != size)) throw std::runtime_error(path + ": read failed");
+  return ParseCsvLog(std::move(content), path);
 }
 
 }  // namespace pointguard::app

@@ -47,10 +47,10 @@ LogComparison CompareLogs(const LogTable& recorded, const LogTable& replayed) {
       if (recorded.Cell(r, c) == replayed.Cell(r, c)) continue;
       result.rows_compared = r;
       result.row = r;
-      result.tick = tick_column ? recorded.Cell(r, *tick_column) : std::to_string(r);
+      result.tick = tick_column ? std::string(recorded.Cell(r, *tick_column)) : std::to_string(r);
       result.column = recorded.columns()[c];
-      result.recorded = recorded.Cell(r, c).empty() ? "(empty)" : recorded.Cell(r, c);
-      result.replayed = replayed.Cell(r, c).empty() ? "(empty)" : replayed.Cell(r, c);
+      result.recorded = recorded.Cell(r, c).empty() ? "(empty)" : std::string(recorded.Cell(r, c));
+      result.replayed = replayed.Cell(r, c).empty() ? "(empty)" : std::string(replayed.Cell(r, c));
       return mismatch(LogComparison::Kind::kValue);
     }
   }

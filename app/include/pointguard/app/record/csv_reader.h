@@ -5,6 +5,7 @@
 // written values bit for bit; numeric accessors parse on demand with std::from_chars
 // (round-trip exact with the writer's std::to_chars).
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -12,11 +13,15 @@
 
 namespace pointguard::app {
 
-// Invariant: every row has exactly columns().size() cells.
+// Invariant: every row has exactly columns().size() cells. Cells view the file's text (kept
+// here) or, for quoted cells with escapes, an unescaped copy: no string per cell, which was
+// most of `pointguard plot`'s time on a 60 s log. Move-only, as the views point into it.
 class LogTable {
  public:
-  LogTable(std::string source, std::vector<std::string> columns,
-           std::vector<std::string> cells);
+  LogTable(LogTable&&) = default;
+  LogTable& operator=(LogTable&&) = default;
+  LogTable(const LogTable&) = delete;
+  LogTable& operator=(const LogTable&) = delete;
 
   const std::string& source() const { return source_; }  // file name, for messages
   const std::vector<std::string>& columns() const { return columns_; }
@@ -26,7 +31,7 @@ class LogTable {
   // Throws std::runtime_error "<file>: no column 'x' (columns: a, b, ...)".
   std::size_t Index(std::string_view name) const;
 
-  const std::string& Cell(std::size_t row, std::size_t column) const {
+  std::string_view Cell(std::size_t row, std::size_t column) const {
     return cells_[row * columns_.size() + column];
   }
   // The column as doubles; an empty cell is NaN. Throws std::runtime_error naming the file,
@@ -36,16 +41,21 @@ class LogTable {
   std::vector<std::string> Texts(std::string_view name) const;
 
  private:
+  friend LogTable ParseCsvLog(std::string text, std::string source);
+  LogTable() = default;
+
   std::string source_;
   std::vector<std::string> columns_;
-  std::vector<std::string> cells_;  // row-major
+  std::vector<char> text_;              // the file; a vector, so a move keeps the views valid
+  std::deque<std::string> unescaped_;   // quoted cells with escapes; a deque never moves them
+  std::vector<std::string_view> cells_;  // row-major
 };
 
 // Parses RFC 4180 CSV with a header line (quoted fields, doubled quotes, CRLF or LF).
 // Throws std::runtime_error naming the file and line for unreadable files, a missing header,
 // duplicate column names and rows with the wrong number of fields.
 LogTable ReadCsvLog(const std::string& path);
-LogTable ParseCsvLog(std::string_view text, std::string source);
+LogTable ParseCsvLog(std::string text, std::string source);
 
 // Parses a whole cell as a double or int64 (exact inverses of the writer's formatting).
 std::optional<double> ParseExactDouble(std::string_view text);
