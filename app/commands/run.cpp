@@ -19,7 +19,7 @@ struct RunCommandOptions {
   std::string occlusion;  // "", "on", "off"
   bool walk = false;
   bool no_video = false;
-  std::string video_codec = "h264";
+  std::string video_codec = "mpeg4";
   bool no_plots = false;
   double duration = 0;
 };
@@ -76,7 +76,7 @@ const bool kRegistered = app::RegisterCommand(
       cmd.add_flag("--walk", o->walk, "sim: walk 0.4 m towards the targets while pointing");
       cmd.add_flag("--no-video", o->no_video, "do not write stereo.mp4");
       cmd.add_option("--video-codec", o->video_codec,
-                     "stereo.mp4's codec: h264 (plays everywhere, ~13 ms CPU a frame) or mpeg4 (desktop players only, ~3 ms)")
+                     "stereo.mp4's codec: mpeg4 (~1.7 ms CPU a frame; VLC, mpv, QuickTime, not browsers) or h264 (plays everywhere, ~10 ms a frame)")
           ->check(CLI::IsMember({"h264", "mpeg4"}))
           ->capture_default_str();
       cmd.add_flag("--no-plots", o->no_plots, "do not draw the PNG plots");

@@ -68,6 +68,7 @@ int RunClosedLoopDemo(const DemoOptions& options, std::ostream& console) {
   on.input = "arc";
   on.out = options.out;
   on.duration_s = options.duration_s;
+  on.video_codec = VideoCodec::kH264;  // the demo's video is for sharing: it must play in a browser
   on.occlusion_avoidance = true;
   on.no_dds = !options.dds;
   console << "demo: experiment 6, vision in the loop: two tags on counter-clockwise arcs, occlusion avoidance on\n";

@@ -46,7 +46,7 @@ struct RunOptions {
   std::optional<bool> occlusion_avoidance;   // overrides sim.occlusion_avoidance
   std::optional<bool> walk;                  // overrides sim.walk
   bool video = true;
-  VideoCodec video_codec = VideoCodec::kH264;  // record/video_writer.h: H.264 or the cheap MPEG-4
+  VideoCodec video_codec = VideoCodec::kMpeg4;  // record/video_writer.h: the cheap MPEG-4 or H.264
   bool plots = true;
   // Replay: re-run the controller from a recorded inputs.csv instead of perception.
   std::string replay_inputs;
