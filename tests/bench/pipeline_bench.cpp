@@ -1,9 +1,10 @@
 // Lockstep throughput of `pointguard run --dataset` (issue 8: a 60 s 640x480 dataset at 10x
 // real time or faster on one core), and where the time goes, side by side in one run:
-//   decode_only      the dataset's PNG pairs read and decoded, nothing else
+//   decode_opencv    the dataset's PNGs through cv::imread, for reference
+//   decode_only      the dataset's PNG pairs read and decoded as a run does, nothing else
 //   no_video         the whole run without stereo.mp4 (perception, control, log, plots)
-//   video_mpeg4      ... with the annotated video in MPEG-4 part 2
-//   video_h264       ... with the default H.264 video (OpenCV drives libx264 at its default preset)
+//   video_mpeg4      ... with the annotated video in MPEG-4 part 2: `run`'s default, the goal
+//   video_h264       ... with H.264, the demo's codec (OpenCV drives libx264 at its default preset)
 // The process is pinned to one core first. The dataset (`generate arc`, clean, 640x480,
 // 10 Hz) is rendered once into the build tree and reused; POINTGUARD_BENCH_DATASET_SECONDS
 // changes its length (default 60). Counters: rt_factor = run seconds / wall seconds,
@@ -23,7 +24,10 @@
 
 #include "pointguard/app/generate/dataset_generator.h"
 #include "pointguard/app/pipeline/run_pipeline.h"
+#include "pointguard/app/runtime/realtime.h"
 #include "pointguard/perception/frame_source.h"
+
+#include <opencv2/imgcodecs.hpp>
 
 namespace {
 
@@ -84,6 +88,24 @@ void BM_DatasetDecodeOnly(benchmark::State& state) {
   }
 }
 
+// The same files through cv::imread, the reference the direct PNG path (datasets/grey_image.h)
+// is measured against in the same run.
+void BM_DatasetDecodeOpenCv(benchmark::State& state) {
+  const fs::path& dataset = Dataset();
+  std::vector<fs::path> files;
+  for (const char* camera : {"cam0", "cam1"}) {
+    for (const auto& entry : fs::directory_iterator(dataset / "mav0" / camera / "data")) files.push_back(entry.path());
+  }
+  for (auto _ : state) {
+    const double cpu0 = CpuSeconds();
+    const auto wall0 = std::chrono::steady_clock::now();
+    for (const fs::path& file : files) benchmark::DoNotOptimize(cv::imread(file.string(), cv::IMREAD_GRAYSCALE).data);
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    Report(state, DatasetSeconds(), wall_s, CpuSeconds() - cpu0);
+    state.counters["frames"] = static_cast<double>(files.size() / 2);
+  }
+}
+
 enum class Video { kNone, kMpeg4, kH264 };
 
 void BM_DatasetRun(benchmark::State& state, Video video) {
@@ -107,6 +129,7 @@ void BM_DatasetRun(benchmark::State& state, Video video) {
   }
 }
 
+BENCHMARK(BM_DatasetDecodeOpenCv)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_DatasetDecodeOnly)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_DatasetRun, no_video, Video::kNone)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_DatasetRun, video_mpeg4, Video::kMpeg4)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
@@ -115,6 +138,7 @@ BENCHMARK_CAPTURE(BM_DatasetRun, video_h264, Video::kH264)->Iterations(1)->Unit(
 }  // namespace
 
 int main(int argc, char** argv) {
+  app::ConfigureSteadyStateAllocator();  // as the pointguard executable does
   // One core: the one this process starts on.
   cpu_set_t one;
   CPU_ZERO(&one);
