@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
@@ -59,6 +60,22 @@ Vector3d ClosestClearPoint(const control::CollisionWorld& world, const Vector3d&
   return best;
 }
 
+// The hand is the segment: the distance from P to the hand capsule's surface (0 inside it).
+double HandGap(const control::CollisionWorld& world, const Vector3d& P) {
+  const control::Primitive hand = world.WorldPrimitives(world.FindSegment("r_hand"))[0];
+  const control::SegmentClosestPoints c = control::ClosestPointsOnSegments(hand.a, hand.b, P, P);
+  return std::max(0.0, (P - c.c1).norm() - hand.radius);
+}
+
+bool InsideTorso(const control::CollisionWorld& world, const Vector3d& T) {
+  for (const char* name : {"body", "chest"}) {
+    for (const control::Primitive& p : world.WorldPrimitives(world.FindSegment(name))) {
+      if ((T - control::ClosestPointsOnSegments(p.a, p.b, T, T).c1).norm() < p.radius) return true;
+    }
+  }
+  return false;
+}
+
 TEST(Scenario, CatalogListsTheEightExperimentsAndRejectsUnknownNames) {
   EXPECT_EQ(ScenarioCatalog().size(), 8u);
   for (const ScenarioInfo& info : ScenarioCatalog()) EXPECT_NO_THROW(MakeScenario(info.name, Humanoid()));
@@ -86,14 +103,38 @@ TEST(Scenario, DISABLED_TargetInsideBodyStopsAtTheClosestPointOutside) {
   ScenarioRun run(Humanoid(), MakeScenario("target_inside_body", Humanoid()), DefaultConfig());
   run.RunToEnd();
   ExpectSafe(run.metrics(), "target_inside_body");
-  const control::CollisionWorld& world = run.controller().world();
-  const Vector3d T = run.controller().target(Hand::kRight);
-  const Vector3d P = ClosestClearPoint(world, T, DefaultConfig().d_b);
-  // The hand is the segment: the distance from P* to the hand capsule's surface.
-  const control::Primitive hand = world.WorldPrimitives(world.FindSegment("r_hand"))[0];
-  const control::SegmentClosestPoints c = control::ClosestPointsOnSegments(hand.a, hand.b, P, P);
-  const double gap = std::max(0.0, (P - c.c1).norm() - hand.radius);
-  EXPECT_LT(gap, 0.01) << "the hand should stop at " << P.transpose();
+  const Vector3d P = ClosestClearPoint(run.controller().world(), run.controller().target(Hand::kRight), DefaultConfig().d_b);
+  EXPECT_LT(HandGap(run.controller().world(), P), 0.01) << "the hand should stop at " << P.transpose();
+}
+
+// The same criterion for right-hand targets on a grid through the abdomen and chest: it fails
+// at every one of them (gaps 16-159 mm when measured), so the gap is not this scenario's
+// target but the arm (forearm and hand are one rigid 0.34 m rod: 5 joints per arm, as the
+// paper's ASIMO) and the reactive controller's local minima. Prints the gap of each target.
+TEST(Scenario, DISABLED_TargetInsideBodyStopsAtTheClosestPointOutsideAcrossTheTorso) {
+  const control::ControllerConfig config = DefaultConfig();
+  int targets = 0;
+  for (const double x : {0.0, 0.03, 0.06}) {
+    for (const double y : {-0.10, -0.04, 0.02}) {
+      for (const double z : {0.70, 0.80, 0.90, 1.00}) {
+        ScenarioSpec spec = MakeScenario("target_inside_body", Humanoid());
+        spec.events[0].p_W = Vector3d(x, y, z);
+        ScenarioRun run(Humanoid(), spec, config);
+        run.Tick();  // the first tick poses the world
+        if (!InsideTorso(run.controller().world(), spec.events[0].p_W)) continue;
+        ++targets;
+        run.RunToEnd();
+        ExpectSafe(run.metrics(), "target_inside_body");
+        const Vector3d P = ClosestClearPoint(run.controller().world(), run.controller().target(Hand::kRight), config.d_b);
+        const double gap = HandGap(run.controller().world(), P);
+        std::printf("target (%.2f, %.2f, %.2f): hand surface %.1f mm from P*, d %.1f mm (%s / %s)\n", x, y, z,
+                    1e3 * gap, 1e3 * run.result().d, std::string(run.result().closest_a).c_str(),
+                    std::string(run.result().closest_b).c_str());
+        EXPECT_LT(gap, 0.01) << "the hand should stop at " << P.transpose();
+      }
+    }
+  }
+  EXPECT_GT(targets, 10);
 }
 
 TEST(Scenario, TargetInsideBodyNeverPenetrates) {
