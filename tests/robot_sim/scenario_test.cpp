@@ -108,7 +108,7 @@ TEST(Scenario, DISABLED_TargetInsideBodyStopsAtTheClosestPointOutside) {
 }
 
 // The same criterion for right-hand targets on a grid through the abdomen and chest: it fails
-// at every one of them (gaps 16-159 mm when measured), so the gap is not this scenario's
+// at every one of them (gaps 18-159 mm when measured), so the gap is not this scenario's
 // target but the arm (forearm and hand are one rigid 0.34 m rod: 5 joints per arm, as the
 // paper's ASIMO) and the reactive controller's local minima. Prints the gap of each target.
 TEST(Scenario, DISABLED_TargetInsideBodyStopsAtTheClosestPointOutsideAcrossTheTorso) {
