@@ -4,13 +4,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <sstream>
+#include <vector>
 
 #include <Eigen/Geometry>
 
 #include "pointguard/app/pipeline/pointing.h"
 #include "pointguard/app/pipeline/run_pipeline.h"
+#include "pointguard/app/record/csv_reader.h"
 #include "pointguard/robot_sim/head_rig.h"
 #include "pointguard/robot_sim/stereo_renderer.h"
 #include "support/scratch_dir.h"
@@ -142,6 +145,22 @@ TEST(PipelineOcclusion, AvoidanceKeepsEveryTargetVisibleWhereTheArmsOtherwiseHid
   for (const char* hand : {"right", "left"}) {
     EXPECT_LE(on["tracking_rmse_depth_ratio"][hand].get<double>(), 0.002) << hand;
   }
+  // A hand resting against a gaze capsule rests: the blending coefficient's total variation
+  // per second once the hands are against the lines of sight. With goals stepping at the 10 Hz
+  // perception rate it was 2.5 /s here (a 10 Hz ripple of about +-0.1 in f); with the goal
+  // following the track's prediction every tick it is 0.3 /s.
+  const LogTable log = ReadCsvLog(dir.File("on") + "/log.csv");
+  const std::vector<double> t_ns = log.Doubles("t_ns"), f = log.Doubles("f_d");
+  double variation = 0.0, t0 = -1.0, t1 = 0.0;
+  for (std::size_t i = 1; i < f.size(); ++i) {
+    if (t_ns[i] < 2e9) continue;
+    if (t0 < 0.0) t0 = t_ns[i];
+    t1 = t_ns[i];
+    variation += std::abs(f[i] - f[i - 1]);
+  }
+  ASSERT_GT(t1 - t0, 1e9);
+  std::printf("f(d) total variation after 2 s: %.3f per second\n", variation / ((t1 - t0) * 1e-9));
+  EXPECT_LT(variation / ((t1 - t0) * 1e-9), 0.8) << "f(d) ripples: the hands do not rest against the capsules";
 }
 
 }  // namespace

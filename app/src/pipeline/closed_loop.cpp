@@ -56,14 +56,16 @@ void ClosedLoop::Deliver(const TargetHandoff& handoff, std::int64_t now_ns) {
 }
 
 void ClosedLoop::UpdateStaleness(std::int64_t t_ns) {
-  // Between hand-offs (and through a perception stall) a target ages at every tick: once it
-  // is older than lost_after_s it is lost, exactly as if perception had reported it lost.
+  // Between hand-offs (and through a perception stall) a target ages at every tick: the goal
+  // follows its prediction, and once it is older than lost_after_s it is lost, exactly as if
+  // perception had reported it lost.
   if (!has_last_) return;
   for (std::size_t h = 0; h < kNumHands; ++h) {
     if (!last_.has_track[h]) continue;
-    const perception::TrackState state = perception::PredictTrack(last_.tracks[h], tracking_, t_ns).state;
-    if (state == perception::TrackState::kLost && track_state_[h] != perception::TrackState::kLost) ApplyLostPolicy(h);
-    track_state_[h] = state;
+    const perception::TrackedTarget target = perception::PredictTrack(last_.tracks[h], tracking_, t_ns);
+    if (target.state == perception::TrackState::kLost && track_state_[h] != perception::TrackState::kLost) ApplyLostPolicy(h);
+    if (target.state != perception::TrackState::kLost) controller_.SetTarget(control::kHands[h], last_.X_WF * target.p_BT);
+    track_state_[h] = target.state;
   }
 }
 

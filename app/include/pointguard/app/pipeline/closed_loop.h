@@ -8,8 +8,10 @@
 //
 // Hand-off: a perception result carries each hand's track (the tracker's filter state) in
 // its tracking frame F, and X_WF. On delivery the track is predicted to the delivery time
-// (latency compensation) and becomes that hand's goal; the controller's target trajectory
-// turns the 10 Hz goals into a smooth pursuit. A lost target follows the tracker's lost
+// (latency compensation) and becomes that hand's goal; at every tick after it, until the next
+// delivery, the goal is the track predicted to that tick. A goal that stepped at 10 Hz moved
+// the gaze capsules (which end at the goals) in steps too, and a hand resting against one
+// rippled at 10 Hz; the prediction moves both smoothly. A lost target follows the tracker's lost
 // policy: hold_last keeps the last goal, return_to_rest sends the hand back to its rest
 // posture. A hand never seen keeps the initial posture. With no goal the gaze aims at the
 // goals' midpoint (the controller's default), so the head follows the targets.

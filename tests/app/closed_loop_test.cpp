@@ -1,0 +1,56 @@
+// The control half of a run (app/pipeline/closed_loop.h): between two perception hand-offs
+// the controller's goal is the track predicted to each tick, up to the tracker's
+// extrapolation horizon; past lost_after_s the target is lost and hold_last keeps the goal.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "pointguard/app/pipeline/closed_loop.h"
+#include "pointguard/robot_sim/robot_model_file.h"
+
+namespace pointguard::app {
+namespace {
+
+using Eigen::Vector3d;
+
+TEST(ClosedLoop, TheGoalFollowsTheTracksPredictionAtEveryTickUntilTheHorizon) {
+  const control::RobotModel model =
+      robot_sim::LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
+  const control::ControllerConfig config = control::ControllerConfig::FromModel(model);
+  const perception::TrackerSettings tracking;
+  ClosedLoop loop(model, config, tracking, model.rest_configuration(), false, std::nullopt);
+
+  const Vector3d p0(0.30, -0.20, 0.90), v(0.0, 0.10, -0.05);  // m, m/s, in F = W
+  TargetHandoff handoff;
+  handoff.has_track[0] = true;
+  perception::TargetTrack& track = handoff.tracks[0];
+  track.initialized = true;
+  track.visible = true;
+  track.t_ns = 0;
+  track.x << p0, v;
+  track.P.setIdentity();
+  track.P *= 1e-6;
+  loop.Deliver(handoff, 0);
+
+  const std::int64_t dt_ns = 5'000'000;
+  const auto horizon_ns = static_cast<std::int64_t>(tracking.max_extrapolation_s * 1e9);
+  const auto lost_ns = static_cast<std::int64_t>(tracking.lost_after_s * 1e9);
+  const Vector3d at_horizon = p0 + tracking.max_extrapolation_s * v;
+  for (std::int64_t tick = 1; tick <= 160; ++tick) {  // 0.8 s: past the horizon, then lost
+    const std::int64_t t_ns = tick * dt_ns;
+    loop.Tick(tick, t_ns, 0);
+    const Vector3d goal = loop.controller().target(control::Hand::kRight);
+    if (t_ns == lost_ns) continue;  // the boundary itself is floating-point's call
+    if (t_ns < lost_ns) {
+      const double ahead_s = static_cast<double>(std::min(t_ns, horizon_ns)) * 1e-9;
+      EXPECT_LT((goal - (p0 + ahead_s * v)).norm(), 1e-12) << "tick " << tick;
+      EXPECT_NE(loop.track_state()[0], perception::TrackState::kLost) << "tick " << tick;
+    } else {
+      EXPECT_EQ(loop.track_state()[0], perception::TrackState::kLost) << "tick " << tick;
+      EXPECT_LT((goal - at_horizon).norm(), 1e-12) << "hold_last keeps the last goal; tick " << tick;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace pointguard::app
