@@ -30,8 +30,10 @@ constexpr double kNsPerS = 1e9;
 // The latest accepted target of one hand.
 struct HandInput {
   bool has_target = false;
-  Eigen::Vector3d p_BT = Eigen::Vector3d::Zero();
-  std::int64_t stamp_ns = 0;
+  Eigen::Vector3d p_BT = Eigen::Vector3d::Zero();  // the tracker's estimate at valid_ns
+  Eigen::Vector3d v_BT = Eigen::Vector3d::Zero();
+  std::int64_t valid_ns = 0;
+  std::int64_t stamp_ns = 0;  // last observation
   bool lost = false;  // had a target, and it went stale
   bool has_manual = false;
   Eigen::Vector3d p_BT_manual = Eigen::Vector3d::Zero();
@@ -161,7 +163,9 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
         if (target.stamp_ns < hand.stamp_ns) continue;  // older than what we have
         hand.has_target = true;
         hand.p_BT = target.p_BT;
+        hand.v_BT = target.v_BT;
         hand.stamp_ns = target.stamp_ns;
+        hand.valid_ns = target.stamp_ns + std::llround(target.stale_age * kNsPerS);
       }
     }
     while (input.TryPopCommand(&command)) apply(command);
@@ -187,7 +191,11 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
       if (hand.has_manual) {
         set_goal(h, X_WB * hand.p_BT_manual);
       } else if (fresh) {
-        set_goal(h, X_WB * hand.p_BT);
+        // The target predicted to now, as the in-process loop does at every tick: a goal that
+        // steps at the perception rate moves the gaze capsules in steps, and a hand resting
+        // against one ripples at that rate.
+        const double ahead_s = static_cast<double>(std::max<std::int64_t>(0, now_ns - hand.valid_ns)) / kNsPerS;
+        set_goal(h, X_WB * Eigen::Vector3d(hand.p_BT + ahead_s * hand.v_BT));
       }
     }
 
