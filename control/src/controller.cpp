@@ -423,8 +423,17 @@ void Controller::UpdateMobility() {
   avoid_mobility_ = mobility_.cwiseProduct(avoidance_);
 }
 
+bool Controller::SetGazeCapsuleOriginInB(const Vector3d& p_B) {
+  if (!p_B.allFinite()) return false;
+  p_B_gaze_origin_ = p_B;
+  has_fixed_gaze_origin_ = true;
+  return true;
+}
+
 void Controller::UpdateGazeCapsules() {
-  const Vector3d p_WC = kinematics_.PointInWorld(model_.points()[static_cast<size_t>(camera_point_)]);
+  const Vector3d p_WC = has_fixed_gaze_origin_
+                            ? Vector3d(kinematics_.X_WB() * p_B_gaze_origin_)
+                            : kinematics_.PointInWorld(model_.points()[static_cast<size_t>(camera_point_)]);
   for (const Hand hand : kHands) {
     const size_t h = Index(hand);
     const int s = gaze_segment_[h];

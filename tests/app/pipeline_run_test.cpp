@@ -14,6 +14,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "pointguard/app/generate/dataset_generator.h"
+#include "pointguard/calibration/sensor_yaml.h"
 #include "pointguard/app/pipeline/run_pipeline.h"
 #include "pointguard/app/record/csv_reader.h"
 #include "pointguard/app/record/log_compare.h"
@@ -126,6 +127,39 @@ TEST(PipelineRun, DatasetRunIsDeterministicAndMatchesTheGroundTruth) {
   EXPECT_EQ(s["frames"], 30);
   EXPECT_EQ(s["penetrations"], 0);
   for (const char* hand : {"right", "left"}) EXPECT_LT(s["tracking_rmse_m"][hand].get<double>(), 0.02) << hand;
+}
+
+// A dataset's cameras are fixed in B (T_BS): occlusion avoidance protects their lines of
+// sight, so the gaze capsules start at the rig's midpoint, not at the head; replay reads it
+// from the run block.
+TEST(PipelineRun, DatasetGazeCapsulesStartAtTheDatasetsCameras) {
+  pointguard::testing::ScratchDir dir;
+  std::ostringstream console;
+  RunOptions o;
+  o.source = SourceKind::kDataset;
+  o.input = SmallDataset().string();
+  o.no_dds = true;
+  o.video = false;
+  o.plots = false;
+  o.duration_s = 0.5;
+  o.out = dir.File("ds");
+  const nlohmann::json s = RunPipeline(o, console);
+  const calibration::StereoRig rig = calibration::ReadStereoRig(SmallDataset() / "mav0" / "cam0" / "sensor.yaml",
+                                                                SmallDataset() / "mav0" / "cam1" / "sensor.yaml");
+  const Eigen::Vector3d expected = 0.5 * (rig.X_BC0.translation() + rig.X_BC1.translation());
+  ASSERT_TRUE(s["run"].contains("gaze_origin_B")) << s["run"].dump();
+  for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(s["run"]["gaze_origin_B"][k].get<double>(), expected[k]);
+  EXPECT_TRUE(s["occlusion_avoidance"].get<bool>());
+
+  RunOptions sim;
+  sim.source = SourceKind::kSim;
+  sim.input = "arc";
+  sim.no_dds = true;
+  sim.video = false;
+  sim.plots = false;
+  sim.duration_s = 0.2;
+  sim.out = dir.File("sim");
+  EXPECT_FALSE(RunPipeline(sim, console)["run"].contains("gaze_origin_B")) << "the sim's cameras are in the head";
 }
 
 TEST(PipelineRun, CameraReadsAnImageSequenceAndAVideoFile) {

@@ -244,6 +244,35 @@ TEST(Controller, ConfigFromModelRejectsUnknownGains) {
   EXPECT_THROW(config.Validate(), std::invalid_argument);
 }
 
+// Occlusion avoidance protects the lines of sight of the cameras the run has: from the head's
+// camera point by default, from a point fixed in B (a dataset's T_BS) when set.
+TEST(Controller, GazeCapsulesStartAtTheHeadCameraOrAtAPointFixedInB) {
+  const RobotModel& model = Humanoid();
+  Controller controller(model, ControllerConfig::FromModel(model));
+  controller.SetGazeCapsulesEnabled(true);
+  const Vector3d goal(0.45, -0.15, 1.0);
+  controller.SetTarget(Hand::kRight, goal);
+  const VectorXd q = model.rest_configuration();
+  const int capsule = controller.world().FindSegment("gaze_right");
+  ASSERT_GE(capsule, 0);
+  controller.Step(q);
+  ASSERT_TRUE(controller.result().gaze_capsule_on[0]);
+  const Vector3d head_camera = controller.kinematics().PointInWorld(model.points()[static_cast<std::size_t>(model.PointIndex("camera"))]);
+  EXPECT_LT((controller.world().WorldPrimitives(capsule)[0].a - head_camera).norm(), 1e-12);
+
+  const Vector3d p_B(0.35, 0.05, 1.1);  // a rig in front of the robot
+  EXPECT_FALSE(controller.SetGazeCapsuleOriginInB(Vector3d(0.0, std::nan(""), 0.0)));
+  ASSERT_TRUE(controller.SetGazeCapsuleOriginInB(p_B));
+  controller.Step(q);
+  const Primitive moved = controller.world().WorldPrimitives(capsule)[0];
+  EXPECT_LT((moved.a - controller.kinematics().X_WB() * p_B).norm(), 1e-12);
+  EXPECT_LT((moved.b - goal).norm(), 1e-9 + controller.config().gaze_margin) << "it still ends at the goal";
+
+  controller.UseHeadCameraForGazeCapsules();
+  controller.Step(q);
+  EXPECT_LT((controller.world().WorldPrimitives(capsule)[0].a - head_camera).norm(), 1e-12);
+}
+
 // Proves the 200 Hz path allocates nothing: Eigen's guard (EIGEN_RUNTIME_NO_MALLOC) and a
 // count of every operator new, across both modes, virtual segments, targets and switches.
 TEST(ControllerAllocation, StepAndRunTimeSettersAllocateNothing) {
@@ -267,6 +296,7 @@ TEST(ControllerAllocation, StepAndRunTimeSettersAllocateNothing) {
       if (i == 300) {
         controller.SetTarget(Hand::kRight, Vector3d(0.02, -0.03, 0.72));  // inside the body
         controller.SetGazePoint(Vector3d(0.5, 0.0, 0.9));
+        controller.SetGazeCapsuleOriginInB(Vector3d(0.3, 0.0, 1.2));
         controller.DetachObject();
         controller.world().SetSegmentPose(model.SegmentIndex("r_thigh"), Eigen::Isometry3d::Identity());
       }

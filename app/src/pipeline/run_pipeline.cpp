@@ -110,6 +110,14 @@ struct RunSetup {
   bool has_truth = false;
 };
 
+// Datasets and cameras see from a rig fixed in B (T_BS): the midpoint of its two cameras,
+// where the gaze capsules start. The sim's cameras are in the head: nullopt.
+std::optional<Eigen::Vector3d> FixedCameraInB(const RunSetup& s) {
+  if (s.world) return std::nullopt;
+  const calibration::StereoRig& rig = s.perception->rig();
+  return Eigen::Vector3d(0.5 * (rig.X_BC0.translation() + rig.X_BC1.translation()));
+}
+
 control::RobotModel LoadModel(const std::string& path) {
   return robot_sim::LoadRobotModel(path.empty() ? robot_sim::DefaultRobotModelPath() : fs::path(path));
 }
@@ -769,6 +777,7 @@ nlohmann::json RunBlock(const RunSetup& s) {
   run["occlusion_avoidance"] = s.config.sim.occlusion_avoidance;
   run["walk"] = s.config.sim.walk;
   run["has_truth"] = s.has_truth;
+  if (const std::optional<Eigen::Vector3d> p_B = FixedCameraInB(s)) run["gaze_origin_B"] = {p_B->x(), p_B->y(), p_B->z()};
   return run;
 }
 
@@ -786,9 +795,10 @@ const char* SourceKindName(SourceKind kind) {
 nlohmann::json RunPipeline(const RunOptions& options, std::ostream& console) {
   RunSetup s = Setup(options);
   // Datasets and cameras: the camera is fixed in B and the robot stands; occlusion avoidance
-  // is the sim's option (the config's sim block) but the gaze capsules work the same.
+  // is the sim's option (the config's sim block), and the gaze capsules start at the rig.
   const bool gaze_capsules = s.config.sim.occlusion_avoidance;
   ClosedLoop loop(s.model, s.config.controller, s.config.perception.tracking, s.q0, gaze_capsules, Walk(s));
+  if (const std::optional<Eigen::Vector3d> p_B = FixedCameraInB(s)) loop.controller().SetGazeCapsuleOriginInB(*p_B);
   Recorder rec(s, loop, s.realtime);
   DdsBridge bridge(s, loop.controller());
   console << "run " << SourceKindName(options.source) << " '" << options.input << "' -> " << options.out
@@ -936,6 +946,10 @@ void ReplayFromInputs(const ReplayRequest& request, const RunOptions& o, const n
     walk->distance = 0.4;
   }
   ClosedLoop loop(model, config.controller, config.perception.tracking, q0, config.sim.occlusion_avoidance, walk);
+  if (run.contains("gaze_origin_B")) {
+    const auto& p = run.at("gaze_origin_B");
+    loop.controller().SetGazeCapsuleOriginInB(Eigen::Vector3d(p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>()));
+  }
   const bool has_truth = run.value("has_truth", false);
   const LogTable recorded = ReadCsvLog(dir + "/log.csv");
   const LogTable inputs = ReadCsvLog(dir + "/inputs.csv");

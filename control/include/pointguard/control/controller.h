@@ -176,6 +176,11 @@ class Controller {
   // Occlusion avoidance: a capsule from the camera to each goal (paper experiment 8).
   void SetGazeCapsulesEnabled(bool enabled) { gaze_capsules_enabled_ = enabled; }
   bool gaze_capsules_enabled() const { return gaze_capsules_enabled_; }
+  // Where the capsules start: the head's camera point (config.camera) by default; cameras
+  // fixed in B instead (a dataset's T_BS, a rig beside the robot) see from p_B, which moves
+  // with B. Returns false (and changes nothing) for a non-finite point.
+  bool SetGazeCapsuleOriginInB(const Eigen::Vector3d& p_B);
+  void UseHeadCameraForGazeCapsules() { has_fixed_gaze_origin_ = false; }
   // Body schema: a capsule held by `hand`, in the hand link's frame (paper experiment 7).
   // Returns false (and holds nothing) for a non-finite capsule or a radius <= 0.
   bool AttachObject(Hand hand, const Capsule& object_L);
@@ -222,6 +227,8 @@ class Controller {
   std::array<int, kNumHands> object_segment_{};
   std::array<int, kNumHands> gaze_segment_{};
   bool gaze_capsules_enabled_ = false;
+  bool has_fixed_gaze_origin_ = false;
+  Eigen::Vector3d p_B_gaze_origin_ = Eigen::Vector3d::Zero();
   int attached_object_ = -1;  // segment index, -1 when nothing is held
 
   // Targets.
