@@ -84,10 +84,14 @@ std::optional<std::int64_t> ParseInt64(std::string_view text) {
   return value;
 }
 
-LogTable ParseCsvLog(std::string text_in, std::string source) {
+LogTable ParseCsvLog(std::string_view text, std::string source) {
+  return LogTable::FromText(std::vector<char>(text.begin(), text.end()), std::move(source));
+}
+
+LogTable LogTable::FromText(std::vector<char> text_in, std::string source) {
   LogTable table;
   table.source_ = std::move(source);
-  table.text_.assign(text_in.begin(), text_in.end());
+  table.text_ = std::move(text_in);
   const std::string_view text(table.text_.data(), table.text_.size());
   std::vector<std::string_view> fields;
   // The field being read: text[begin, end) while it is a plain run of the file, else `owned`
@@ -208,7 +212,7 @@ LogTable ParseCsvLog(std::string text_in, std::string source) {
 LogTable ReadCsvLog(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open for reading");
-  std::string content;
+  std::vector<char> content;
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   in.seekg(0, std::ios::beg);
@@ -217,7 +221,7 @@ LogTable ReadCsvLog(const std::string& path) {
     in.read(content.data(), size);
   }
   if (in.bad() || (size > 0 && in.gcount() != size)) throw std::runtime_error(path + ": read failed");
-  return ParseCsvLog(std::move(content), path);
+  return LogTable::FromText(std::move(content), path);
 }
 
 }  // namespace pointguard::app

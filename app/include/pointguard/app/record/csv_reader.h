@@ -22,6 +22,8 @@ class LogTable {
   LogTable& operator=(LogTable&&) = default;
   LogTable(const LogTable&) = delete;
   LogTable& operator=(const LogTable&) = delete;
+  // Parses `text` (see ParseCsvLog) and keeps it: the cells view it.
+  static LogTable FromText(std::vector<char> text, std::string source);
 
   const std::string& source() const { return source_; }  // file name, for messages
   const std::vector<std::string>& columns() const { return columns_; }
@@ -41,7 +43,6 @@ class LogTable {
   std::vector<std::string> Texts(std::string_view name) const;
 
  private:
-  friend LogTable ParseCsvLog(std::string text, std::string source);
   LogTable() = default;
 
   std::string source_;
@@ -55,7 +56,7 @@ class LogTable {
 // Throws std::runtime_error naming the file and line for unreadable files, a missing header,
 // duplicate column names and rows with the wrong number of fields.
 LogTable ReadCsvLog(const std::string& path);
-LogTable ParseCsvLog(std::string text, std::string source);
+LogTable ParseCsvLog(std::string_view text, std::string source);
 
 // Parses a whole cell as a double or int64 (exact inverses of the writer's formatting).
 std::optional<double> ParseExactDouble(std::string_view text);
