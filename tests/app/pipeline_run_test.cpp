@@ -45,6 +45,18 @@ RunOptions SimRun(const std::string& out, double duration_s) {
   return o;
 }
 
+// `run --dataset DIR` without DDS, video or plots.
+RunOptions DatasetRun(const std::string& dataset, const std::string& out) {
+  RunOptions o;
+  o.source = SourceKind::kDataset;
+  o.input = dataset;
+  o.out = out;
+  o.no_dds = true;
+  o.video = false;
+  o.plots = false;
+  return o;
+}
+
 // A small generated dataset (the generator is deterministic), shared by the tests below.
 const fs::path& SmallDataset() {
   static const fs::path dir = [] {
@@ -113,13 +125,7 @@ TEST(PipelineRun, SimTracksTheTargetsAndTheHeadFollowsThem) {
 TEST(PipelineRun, DatasetRunIsDeterministicAndMatchesTheGroundTruth) {
   pointguard::testing::ScratchDir dir;
   std::ostringstream console;
-  RunOptions o;
-  o.source = SourceKind::kDataset;
-  o.input = SmallDataset().string();
-  o.no_dds = true;
-  o.video = false;
-  o.plots = false;
-  o.out = dir.File("a");
+  RunOptions o = DatasetRun(SmallDataset().string(), dir.File("a"));
   const nlohmann::json s = RunPipeline(o, console);
   o.out = dir.File("b");
   RunPipeline(o, console);
@@ -135,14 +141,8 @@ TEST(PipelineRun, DatasetRunIsDeterministicAndMatchesTheGroundTruth) {
 TEST(PipelineRun, DatasetGazeCapsulesStartAtTheDatasetsCameras) {
   pointguard::testing::ScratchDir dir;
   std::ostringstream console;
-  RunOptions o;
-  o.source = SourceKind::kDataset;
-  o.input = SmallDataset().string();
-  o.no_dds = true;
-  o.video = false;
-  o.plots = false;
+  RunOptions o = DatasetRun(SmallDataset().string(), dir.File("ds"));
   o.duration_s = 0.5;
-  o.out = dir.File("ds");
   const nlohmann::json s = RunPipeline(o, console);
   const calibration::StereoRig rig = calibration::ReadStereoRig(SmallDataset() / "mav0" / "cam0" / "sensor.yaml",
                                                                 SmallDataset() / "mav0" / "cam1" / "sensor.yaml");
@@ -151,15 +151,8 @@ TEST(PipelineRun, DatasetGazeCapsulesStartAtTheDatasetsCameras) {
   for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(s["run"]["gaze_origin_B"][k].get<double>(), expected[k]);
   EXPECT_TRUE(s["occlusion_avoidance"].get<bool>());
 
-  RunOptions sim;
-  sim.source = SourceKind::kSim;
-  sim.input = "arc";
-  sim.no_dds = true;
-  sim.video = false;
-  sim.plots = false;
-  sim.duration_s = 0.2;
-  sim.out = dir.File("sim");
-  EXPECT_FALSE(RunPipeline(sim, console)["run"].contains("gaze_origin_B")) << "the sim's cameras are in the head";
+  EXPECT_FALSE(RunPipeline(SimRun(dir.File("sim"), 0.2), console)["run"].contains("gaze_origin_B"))
+      << "the sim's cameras are in the head";
 }
 
 TEST(PipelineRun, CameraReadsAnImageSequenceAndAVideoFile) {
@@ -268,13 +261,7 @@ TEST(PipelineRun, PerceptionStallKeepsTheControlRateAndHoldsTheLostTargets) {
       out << line << '\n';
     }
   }
-  RunOptions o;
-  o.source = SourceKind::kDataset;
-  o.input = copy.string();
-  o.out = dir.File("out");
-  o.no_dds = true;
-  o.video = false;
-  o.plots = false;
+  const RunOptions o = DatasetRun(copy.string(), dir.File("out"));
   std::ostringstream console;
   const nlohmann::json s = RunPipeline(o, console);
   EXPECT_EQ(s["frames"], 15);

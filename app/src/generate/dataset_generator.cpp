@@ -71,7 +71,7 @@ struct SyntheticSequence::Impl {
                                        : robot_sim::RestWith(model, robot_sim::kGeneratePosture);
     control::ForwardKinematics(model, q, ws);
     rig = robot_sim::HumanoidHeadRig(o.width_px, o.height_px, o.rate_hz, model, ws);
-    const Eigen::Vector3d p_BC = 0.5 * (rig.X_BC0.translation() + rig.X_BC1.translation());
+    const Eigen::Vector3d p_BC = rig.CentreInB();
     Eigen::Vector3d p_B_hand = Eigen::Vector3d::Zero();
     if (occluded) {
       const control::Segment& hand =

@@ -114,8 +114,7 @@ struct RunSetup {
 // where the gaze capsules start. The sim's cameras are in the head: nullopt.
 std::optional<Eigen::Vector3d> FixedCameraInB(const RunSetup& s) {
   if (s.world) return std::nullopt;
-  const calibration::StereoRig& rig = s.perception->rig();
-  return Eigen::Vector3d(0.5 * (rig.X_BC0.translation() + rig.X_BC1.translation()));
+  return s.perception->rig().CentreInB();
 }
 
 control::RobotModel LoadModel(const std::string& path) {

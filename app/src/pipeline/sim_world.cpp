@@ -15,7 +15,7 @@ SimWorld::SimWorld(const control::RobotModel& model, const SimSettings& settings
     : model_(model), ws_(model) {
   control::ForwardKinematics(model, q0, ws_);
   rig_ = robot_sim::HumanoidHeadRig(settings.width_px, settings.height_px, rate_hz, model, ws_);
-  const Eigen::Vector3d p_BC = 0.5 * (rig_.X_BC0.translation() + rig_.X_BC1.translation());
+  const Eigen::Vector3d p_BC = rig_.CentreInB();
   motion_ = std::make_unique<robot_sim::TargetMotion>(motion, settings.seed, settings.duration_s, ws_.X_WB() * p_BC);
   robot_sim::RenderSettings render;
   render.noise_sigma = settings.noise_sigma;

@@ -45,6 +45,8 @@ struct StereoRig {
 
   Eigen::Isometry3d X_C0C1() const { return X_BC0.inverse() * X_BC1; }
   double BaselineM() const { return X_C0C1().translation().norm(); }
+  // The midpoint of the two optical centres in B: where the rig's lines of sight start.
+  Eigen::Vector3d CentreInB() const { return 0.5 * (X_BC0.translation() + X_BC1.translation()); }
 };
 
 // Triangulates one point seen at normalised (undistorted) coordinates in both cameras by
