@@ -8,7 +8,10 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <vector>
+
+#include <unistd.h>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -58,15 +61,22 @@ RunOptions DatasetRun(const std::string& dataset, const std::string& out) {
 }
 
 // A small generated dataset (the generator is deterministic), shared by the tests below.
+// ctest runs each test as its own process, in parallel: each generates into a directory of
+// its own and renames it into place, so the shared path only ever holds a whole dataset.
 const fs::path& SmallDataset() {
   static const fs::path dir = [] {
     const fs::path path = fs::path(POINTGUARD_BINARY_DIR) / "test-scratch" / "pipeline-dataset-static-3s";
-    if (!fs::exists(path / "mav0" / "cam1" / "data.csv")) {
+    if (!fs::exists(path)) {
+      const fs::path mine = path.string() + ".partial." + std::to_string(::getpid());
+      fs::remove_all(mine);
       GenerateOptions g;
       g.scenario = "static";
-      g.out = path;
+      g.out = mine;
       g.duration_s = 3.0;
       GenerateDataset(g);
+      std::error_code lost_the_race;  // another process renamed its whole copy first
+      fs::rename(mine, path, lost_the_race);
+      if (lost_the_race) fs::remove_all(mine);
     }
     return path;
   }();
