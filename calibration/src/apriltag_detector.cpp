@@ -71,12 +71,22 @@ std::vector<TagDetection> AprilTagDetector::Detect(const cv::Mat& grey) {
 }
 
 std::vector<TagDetection> AprilTagDetector::Detect(const cv::Mat& grey, const cv::Rect& window) {
+  return Detect(grey, window, settings_.quad_decimate);
+}
+
+std::vector<TagDetection> AprilTagDetector::Detect(const cv::Mat& grey, const cv::Rect& window,
+                                                   float quad_decimate) {
   std::vector<TagDetection> detections;
+  if (!(std::isfinite(quad_decimate) && quad_decimate >= 1.0f)) {
+    throw std::invalid_argument("apriltag detector: quad_decimate: " + std::to_string(quad_decimate) +
+                                " must be >= 1");
+  }
   if (detector_ == nullptr || grey.empty() || grey.type() != CV_8UC1) return detections;
   const cv::Rect clipped = window & cv::Rect(0, 0, grey.cols, grey.rows);
   // libapriltag needs a few pixels to fit a quad at all; tinier windows cannot hold a tag.
   if (clipped.width < 8 || clipped.height < 8) return detections;
   const cv::Mat view = grey(clipped);
+  detector_->quad_decimate = quad_decimate;  // read afresh by every apriltag_detector_detect
   // libapriltag reads the pixels in place (it never writes to the input image).
   image_u8_t image{.width = view.cols,
                    .height = view.rows,

@@ -61,17 +61,24 @@ const TagSighting* StereoDetection::Find(int id) const {
   return nullptr;
 }
 
+namespace {
+
+StereoTagDetectorSettings ValidatedSettings(StereoTagDetectorSettings settings, const std::string& family) {
+  ValidateStereoTagDetectorSettings(settings);
+  settings.detector.family = family;
+  return settings;
+}
+
+}  // namespace
+
 StereoTagDetector::StereoTagDetector(const calibration::StereoRig& rig,
                                      const datasets::TargetsDescription& targets,
                                      const StereoTagDetectorSettings& settings)
     : rig_(rig),
       targets_(targets),
-      settings_(settings),
+      settings_(ValidatedSettings(settings, targets.tag_family)),
+      detector_(settings_.detector),
       undistorted_{UndistortedPixelMap(rig.cam0), UndistortedPixelMap(rig.cam1)} {
-  ValidateStereoTagDetectorSettings(settings_);
-  settings_.detector.family = targets.tag_family;
-  detectors_.emplace_back(settings_.detector.quad_decimate,
-                          calibration::AprilTagDetector(settings_.detector));
   if (!(targets_.tag_size_m > 0)) {
     throw std::invalid_argument("targets0: tag_size: " + std::to_string(targets_.tag_size_m) +
                                 " must be > 0");
@@ -110,16 +117,6 @@ StereoDetection StereoTagDetector::Detect(const datasets::StereoFrame& frame,
   return result;
 }
 
-calibration::AprilTagDetector& StereoTagDetector::DetectorFor(float quad_decimate) {
-  if (quad_decimate <= 0) return detectors_.front().second;
-  for (auto& [decimate, detector] : detectors_) {
-    if (decimate == quad_decimate) return detector;
-  }
-  calibration::AprilTagDetectorSettings settings = settings_.detector;
-  settings.quad_decimate = quad_decimate;
-  return detectors_.emplace_back(quad_decimate, calibration::AprilTagDetector(settings)).second;
-}
-
 void StereoTagDetector::DetectEye(int eye, const cv::Mat& image, std::span<const SearchWindow> windows,
                                   bool full, std::vector<EyeDetection>& out,
                                   StereoDetection& result) {
@@ -150,15 +147,11 @@ void StereoTagDetector::DetectEye(int eye, const cv::Mat& image, std::span<const
     out.push_back(found);
   };
   if (full) {
-    for (const calibration::TagDetection& det : detectors_.front().second.Detect(image)) {
-      accept(det);
-    }
+    for (const calibration::TagDetection& det : detector_.Detect(image)) accept(det);
   } else {
     for (const SearchWindow& window : windows) {
-      for (const calibration::TagDetection& det :
-           DetectorFor(window.quad_decimate).Detect(image, window.rect)) {
-        accept(det);
-      }
+      const float decimate = window.quad_decimate > 0 ? window.quad_decimate : settings_.detector.quad_decimate;
+      for (const calibration::TagDetection& det : detector_.Detect(image, window.rect, decimate)) accept(det);
     }
   }
 }

@@ -46,14 +46,6 @@ TargetPerception::TargetPerception(const calibration::StereoRig& rig,
       R_BT_(targets.targets.size(), Eigen::Matrix3d::Identity()) {
   ValidateTargetPerceptionSettings(settings_);
   last_.targets.resize(tracker_.size());
-  if (settings_.roi_tracking) {
-    // Windows may ask for any integer decimation above the default up to max_roi_decimate.
-    for (int d = 1; d <= settings_.max_roi_decimate; ++d) {
-      if (static_cast<float>(d) > settings_.detection.detector.quad_decimate) {
-        detector_.PrepareDecimation(static_cast<float>(d));
-      }
-    }
-  }
 }
 
 bool TargetPerception::PlanWindows(std::int64_t t_ns) {

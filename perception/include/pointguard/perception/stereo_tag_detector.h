@@ -100,10 +100,6 @@ class StereoTagDetector {
   StereoDetection Detect(const datasets::StereoFrame& frame,
                          const std::array<std::span<const SearchWindow>, 2>& windows);
 
-  // Builds the detector of a window decimation ahead of its first use (otherwise the first
-  // window that asks for it pays for building it).
-  void PrepareDecimation(float quad_decimate) { DetectorFor(quad_decimate); }
-
   const calibration::StereoRig& rig() const { return rig_; }
   const datasets::TargetsDescription& targets() const { return targets_; }
   const StereoTagDetectorSettings& settings() const { return settings_; }
@@ -120,16 +116,15 @@ class StereoTagDetector {
   };
   void DetectEye(int eye, const cv::Mat& image, std::span<const SearchWindow> windows, bool full,
                  std::vector<EyeDetection>& out, StereoDetection& result);
-  calibration::AprilTagDetector& DetectorFor(float quad_decimate);
   void Match(StereoDetection& result) const;
   double EpipolarErrorPx(const Corners2d& xy0, const Corners2d& xy1) const;
 
   calibration::StereoRig rig_;
   datasets::TargetsDescription targets_;
   StereoTagDetectorSettings settings_;
-  // One detector per decimation, the settings' own first, shared by the two eyes (searched
-  // one after the other). Each costs ~0.2 s to build (libapriltag's decode table).
-  std::vector<std::pair<float, calibration::AprilTagDetector>> detectors_;
+  // One detector for both eyes (searched one after the other) and every window decimation:
+  // building one costs ~0.1 s (libapriltag's decode table).
+  calibration::AprilTagDetector detector_;
   std::array<UndistortedPixelMap, 2> undistorted_;  // per eye, for the corner refinement
   Eigen::Isometry3d X_C0C1_, X_C1C0_;
   Eigen::Matrix3d E_;  // essential matrix: xy1^T E xy0 = 0
