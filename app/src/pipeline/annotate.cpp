@@ -1,5 +1,6 @@
 #include "pointguard/app/pipeline/annotate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <vector>
@@ -27,7 +28,14 @@ std::optional<cv::Point2d> ToPixel(const calibration::CameraModel& camera, const
 }  // namespace
 
 cv::Mat AnnotateStereoFrame(const control::RobotModel& model, const AnnotationInput& in) {
-  cv::Mat image = SideBySide(in.frame->left, in.frame->right);
+  StereoFrameAnnotator annotator(model);
+  return annotator.Annotate(in);
+}
+
+const cv::Mat& StereoFrameAnnotator::Annotate(const AnnotationInput& in) {
+  const control::RobotModel& model = model_;
+  cv::Mat& image = image_;
+  SideBySideInto(in.frame->left, in.frame->right, image);
   const PerceptionResult& result = *in.result;
   const Eigen::Isometry3d X_WC1 = result.X_WC0 * in.rig->X_C0C1();
   const std::array<Eigen::Isometry3d, 2> X_CW = {result.X_WC0.inverse(), X_WC1.inverse()};
@@ -44,10 +52,17 @@ cv::Mat AnnotateStereoFrame(const control::RobotModel& model, const AnnotationIn
   // The robot's capsules and spheres, as the controller models them (the head holds the cameras).
   const std::vector<robot_sim::Occluder> body = robot_sim::RobotOccluders(model, *in.robot);
   const Eigen::Isometry3d& X_WB = in.robot->X_WB();
-  cv::Mat layer = image.clone();  // capsules are drawn translucent: the tags stay visible
+  // Capsules are drawn translucent, so the tags stay visible: into a layer that holds a copy
+  // of the image only where they are drawn, which is blended back over just that rectangle.
+  layer_.create(image.size(), image.type());
   std::array<std::vector<std::array<cv::Point2d, 2>>, 2> axes;
   for (int e = 0; e < 2; ++e) {
-    cv::Mat eye_layer = layer(halves[e]);
+    struct Stroke {
+      cv::Point2d a, b;
+      int thickness;
+    };
+    std::vector<Stroke> strokes;
+    cv::Rect drawn;  // in the eye's half
     const double f = cameras[e]->fu;
     for (const robot_sim::Occluder& o : body) {
       const Eigen::Vector3d a = X_WB * o.p_BA, b = X_WB * o.p_BB;
@@ -56,11 +71,25 @@ cv::Mat AnnotateStereoFrame(const control::RobotModel& model, const AnnotationIn
       if (!pa || !pb) continue;
       const double depth = (X_CW[e] * (0.5 * (a + b))).z();
       const int thickness = std::max(1, static_cast<int>(std::lround(2 * o.radius * f / depth)));
-      cv::line(eye_layer, *pa, *pb, kSkyBlue, thickness, cv::LINE_AA);
+      strokes.push_back({*pa, *pb, thickness});
       axes[e].push_back({*pa, *pb});
+      // The stroke's extent: half its width, round caps and the anti-aliased fringe.
+      const double reach = 0.5 * thickness + 3.0;
+      const auto clamp = [](double v) { return std::clamp(v, -1e6, 1e6); };
+      const cv::Point lo(static_cast<int>(std::floor(clamp(std::min(pa->x, pb->x) - reach))),
+                         static_cast<int>(std::floor(clamp(std::min(pa->y, pb->y) - reach))));
+      const cv::Point hi(static_cast<int>(std::ceil(clamp(std::max(pa->x, pb->x) + reach))),
+                         static_cast<int>(std::ceil(clamp(std::max(pa->y, pb->y) + reach))));
+      drawn |= cv::Rect(lo, hi) & cv::Rect(0, 0, halves[e].width, halves[e].height);
     }
+    if (drawn.empty()) continue;
+    const cv::Rect region = drawn + halves[e].tl();
+    image(region).copyTo(layer_(region));
+    cv::Mat eye_layer = layer_(halves[e]);  // drawn as before: OpenCV clips to the eye's half
+    for (const Stroke& s : strokes) cv::line(eye_layer, s.a, s.b, kSkyBlue, s.thickness, cv::LINE_AA);
+    cv::Mat blended = image(region);
+    cv::addWeighted(layer_(region), 0.3, blended, 0.7, 0, blended);
   }
-  cv::addWeighted(layer, 0.3, image, 0.7, 0, image);
 
   for (int e = 0; e < 2; ++e) {
     cv::Mat eye = image(halves[e]);
@@ -90,7 +119,7 @@ cv::Mat AnnotateStereoFrame(const control::RobotModel& model, const AnnotationIn
     }
   }
   DrawLabel(image, in.status, cv::Point2d(8, 8));
-  return image;
+  return image_;
 }
 
 }  // namespace pointguard::app

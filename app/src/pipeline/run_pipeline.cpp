@@ -149,7 +149,7 @@ struct TargetStats {
 class Recorder {
  public:
   Recorder(const RunSetup& s, const ClosedLoop& loop, bool threaded)
-      : setup_(s), model_(s.model), ws_(s.model) {
+      : setup_(s), model_(s.model), ws_(s.model), annotator_(s.model) {
     fs::create_directories(s.options.out);
     const std::string out = s.options.out;
     LogSchema log_schema(loop.LogColumns(s.has_truth));
@@ -267,7 +267,7 @@ class Recorder {
         status << "  tag " << t.id << ": " << perception::TrackStateName(t.state);
       }
       in.status = status.str();
-      video_->Write(AnnotateStereoFrame(model_, in));
+      video_->Write(annotator_.Annotate(in));
     }
   }
 
@@ -334,6 +334,7 @@ class Recorder {
   const RunSetup& setup_;
   const control::RobotModel& model_;
   control::KinematicsWorkspace ws_;
+  StereoFrameAnnotator annotator_;
   std::unique_ptr<LogWriter> log_;
   std::unique_ptr<LogWriter> inputs_;
   std::ofstream targets_csv_;

@@ -19,25 +19,39 @@ cv::Point Fixed(const cv::Point2d& p) {
   return {cvRound(clamp(p.x) * kScale), cvRound(clamp(p.y) * kScale)};
 }
 
-cv::Mat ToBgr(const cv::Mat& image) {
-  if (image.channels() == 3) return image;
-  cv::Mat bgr;
-  cv::cvtColor(image, bgr, image.channels() == 4 ? cv::COLOR_BGRA2BGR : cv::COLOR_GRAY2BGR);
-  return bgr;
+// Converts into `out` in place (a view into a larger image stays a view).
+void ConvertToBgr(const cv::Mat& image, cv::Mat& out) {
+  if (image.channels() == 3) {
+    image.copyTo(out);
+  } else {
+    cv::cvtColor(image, out, image.channels() == 4 ? cv::COLOR_BGRA2BGR : cv::COLOR_GRAY2BGR);
+  }
 }
 
 }  // namespace
 
 cv::Mat SideBySide(const cv::Mat& left, const cv::Mat& right) {
-  const cv::Mat l = ToBgr(left);
-  cv::Mat r = ToBgr(right);
-  if (r.rows != l.rows && r.rows > 0) {
-    cv::resize(r, r, cv::Size(std::max(1, cvRound(r.cols * static_cast<double>(l.rows) / r.rows)), l.rows));
-  }
   cv::Mat both;
-  cv::hconcat(l, r, both);
-  cv::line(both, cv::Point(l.cols, 0), cv::Point(l.cols, both.rows - 1), cv::Scalar(40, 40, 40), 1);
+  SideBySideInto(left, right, both);
   return both;
+}
+
+void SideBySideInto(const cv::Mat& left, const cv::Mat& right, cv::Mat& both) {
+  const int right_cols = right.rows == left.rows || right.rows <= 0
+                             ? right.cols
+                             : std::max(1, cvRound(right.cols * static_cast<double>(left.rows) / right.rows));
+  both.create(left.rows, left.cols + right_cols, CV_8UC3);
+  cv::Mat left_half = both(cv::Rect(0, 0, left.cols, left.rows));
+  cv::Mat right_half = both(cv::Rect(left.cols, 0, right_cols, left.rows));
+  ConvertToBgr(left, left_half);
+  if (right.rows == left.rows) {
+    ConvertToBgr(right, right_half);
+  } else {
+    cv::Mat bgr;
+    ConvertToBgr(right, bgr);
+    cv::resize(bgr, right_half, right_half.size());
+  }
+  cv::line(both, cv::Point(left.cols, 0), cv::Point(left.cols, both.rows - 1), cv::Scalar(40, 40, 40), 1);
 }
 
 void DrawPolyline(cv::Mat& image, const std::vector<cv::Point2d>& points_px, const cv::Scalar& color,

@@ -27,4 +27,18 @@ struct AnnotationInput {
 
 cv::Mat AnnotateStereoFrame(const control::RobotModel& model, const AnnotationInput& input);
 
+// The same, composing every frame into buffers it keeps: a video of 640x480 pairs then
+// copies and blends only the pixels the capsules cover, not three full frames each time.
+class StereoFrameAnnotator {
+ public:
+  explicit StereoFrameAnnotator(const control::RobotModel& model) : model_(model) {}
+  // The annotated frame; valid until the next call.
+  const cv::Mat& Annotate(const AnnotationInput& input);
+
+ private:
+  const control::RobotModel& model_;
+  cv::Mat image_;
+  cv::Mat layer_;  // the translucent capsules, meaningful inside the drawn rectangles only
+};
+
 }  // namespace pointguard::app

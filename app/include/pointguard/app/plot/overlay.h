@@ -13,6 +13,9 @@ namespace pointguard::app {
 // Left and right images next to each other, both converted to BGR; the right image is
 // scaled to the left's height when they differ. A thin separator marks the seam.
 cv::Mat SideBySide(const cv::Mat& left, const cv::Mat& right);
+// The same into `both`, whose pixels are reused when its size and type already fit (a video
+// composes one such frame per perception frame).
+void SideBySideInto(const cv::Mat& left, const cv::Mat& right, cv::Mat& both);
 
 // The pixel offset of the right image in a SideBySide composition of `left`.
 inline cv::Point2d RightImageOffset(const cv::Mat& left) { return {static_cast<double>(left.cols), 0.0}; }
