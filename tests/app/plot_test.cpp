@@ -4,8 +4,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "pointguard/app/plot/figure.h"
 #include "pointguard/app/plot/overlay.h"
@@ -184,6 +186,79 @@ TEST(Figure, ConstantAndNonFiniteSeriesStillRender) {
   EXPECT_EQ(image.cols, figure.width_px);
   EXPECT_GT(RowsWithColor(image, kBlue).size(), 2u);
   EXPECT_THROW(WritePng("/nonexistent-dir/x.png", image), std::runtime_error);
+}
+
+// A 60 s log's worth of a noisy signal across a 1500 px plot: eight points a pixel column.
+std::vector<cv::Point> DenseNoisyPolyline(int subpixel_bits) {
+  std::vector<cv::Point> points;
+  std::uint32_t state = 12345;
+  const auto noise = [&state] {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<double>(state >> 8) / static_cast<double>(1u << 24) - 0.5;
+  };
+  const double scale = 1 << subpixel_bits;
+  for (int i = 0; i < 12000; ++i) {
+    const double x = 5.0 + 1500.0 * i / 12000.0;
+    const double y = 150.0 + 80.0 * std::sin(i / 900.0) + 20.0 * noise() + (i % 3000 == 0 ? 60.0 : 0.0);
+    points.emplace_back(cvRound(x * scale), cvRound(y * scale));
+  }
+  return points;
+}
+
+TEST(Figure, SimplifiedPolylineKeepsEachColumnsEndsAndExtremesInOrder) {
+  const std::vector<cv::Point> dense = DenseNoisyPolyline(4);
+  std::vector<cv::Point> thin = dense;
+  SimplifyPolylineForRaster(thin, 4);
+  EXPECT_LT(thin.size(), dense.size() / 2);
+  EXPECT_EQ(thin.front(), dense.front());
+  EXPECT_EQ(thin.back(), dense.back());
+  // A subsequence of the input: every kept point, in the input's order.
+  std::size_t j = 0;
+  for (const cv::Point& p : thin) {
+    while (j < dense.size() && dense[j] != p) ++j;
+    ASSERT_LT(j, dense.size()) << "a point that is not in the input, or out of order";
+    ++j;
+  }
+  // Per column: the first, last, lowest and highest points survive; at most four do.
+  std::map<int, std::vector<cv::Point>> before, after;
+  for (const cv::Point& p : dense) before[p.x >> 4].push_back(p);
+  for (const cv::Point& p : thin) after[p.x >> 4].push_back(p);
+  ASSERT_EQ(before.size(), after.size());
+  for (const auto& [column, points] : before) {
+    const std::vector<cv::Point>& kept = after[column];
+    EXPECT_LE(kept.size(), 4u);
+    EXPECT_EQ(kept.front(), points.front());
+    EXPECT_EQ(kept.back(), points.back());
+    const auto by_y = [](const cv::Point& a, const cv::Point& b) { return a.y < b.y; };
+    EXPECT_EQ(std::min_element(kept.begin(), kept.end(), by_y)->y, std::min_element(points.begin(), points.end(), by_y)->y);
+    EXPECT_EQ(std::max_element(kept.begin(), kept.end(), by_y)->y, std::max_element(points.begin(), points.end(), by_y)->y);
+  }
+  std::vector<cv::Point> sparse = {{0, 0}, {16, 5}, {32, 9}};
+  SimplifyPolylineForRaster(sparse, 4);
+  EXPECT_EQ(sparse.size(), 3u) << "one point a column is left alone";
+}
+
+// Differential: the thinned line, drawn as the figures draw it, covers the same pixels as
+// the full one; only anti-aliased edge shades may differ.
+TEST(Figure, SimplifiedPolylineDrawsTheSamePictureAsTheFullOne) {
+  const std::vector<cv::Point> dense = DenseNoisyPolyline(4);
+  std::vector<cv::Point> thin = dense;
+  SimplifyPolylineForRaster(thin, 4);
+  for (const int thickness : {1, 2, 3}) {
+    cv::Mat full(300, 1510, CV_8UC3, cv::Scalar::all(255)), fast = full.clone();
+    cv::polylines(full, dense, false, kBlue, thickness, cv::LINE_AA, 4);
+    cv::polylines(fast, thin, false, kBlue, thickness, cv::LINE_AA, 4);
+    cv::Mat full_grey, fast_grey, difference;
+    cv::cvtColor(full, full_grey, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(fast, fast_grey, cv::COLOR_BGR2GRAY);
+    const int drawn = cv::countNonZero(full_grey < 200);
+    cv::absdiff(full_grey, fast_grey, difference);
+    const int changed = cv::countNonZero(difference > 64);
+    const int covered_both = cv::countNonZero((full_grey < 128) & (fast_grey < 128));
+    SCOPED_TRACE("thickness " + std::to_string(thickness));
+    EXPECT_LT(changed, drawn / 50) << changed << " of " << drawn << " line pixels changed by more than 64 levels";
+    EXPECT_GT(covered_both, 0.97 * cv::countNonZero(full_grey < 128)) << "dark pixels kept";
+  }
 }
 
 TEST(Overlay, SideBySideKeepsBothImagesAndScalesTheRightOne) {

@@ -178,6 +178,35 @@ void DrawDashedPolyline(cv::Mat& image, const std::vector<cv::Point>& points, co
   }
 }
 
+}  // namespace
+
+void SimplifyPolylineForRaster(std::vector<cv::Point>& points, int subpixel_bits) {
+  std::size_t out = 0;
+  std::size_t begin = 0;
+  while (begin < points.size()) {
+    const int column = points[begin].x >> subpixel_bits;
+    std::size_t end = begin + 1, low = begin, high = begin;
+    for (; end < points.size() && (points[end].x >> subpixel_bits) == column; ++end) {
+      if (points[end].y < points[low].y) low = end;
+      if (points[end].y > points[high].y) high = end;
+    }
+    if (end - begin <= 4) {
+      for (std::size_t i = begin; i < end; ++i) points[out++] = points[i];
+    } else {
+      const cv::Point first = points[begin], last = points[end - 1];
+      const cv::Point a = points[std::min(low, high)], b = points[std::max(low, high)];
+      points[out++] = first;
+      if (std::min(low, high) != begin) points[out++] = a;
+      if (std::max(low, high) != end - 1 && high != low) points[out++] = b;
+      points[out++] = last;
+    }
+    begin = end;
+  }
+  points.resize(out);
+}
+
+namespace {
+
 void DrawSeries(cv::Mat& canvas, const cv::Rect& rect, const Range& xr, const Range& yr,
                 const Series& series) {
   cv::Mat plot = canvas(rect);  // drawing into the view clips to the plot area
@@ -189,8 +218,10 @@ void DrawSeries(cv::Mat& canvas, const cv::Rect& rect, const Range& xr, const Ra
       cv::circle(plot, run[0], series.thickness_px * static_cast<int>(scale), series.color,
                  cv::FILLED, cv::LINE_AA, kSubpixelBits);
     } else if (run.size() > 1 && series.style == LineStyle::kSolid) {
+      SimplifyPolylineForRaster(run, kSubpixelBits);
       cv::polylines(plot, run, false, series.color, series.thickness_px, cv::LINE_AA, kSubpixelBits);
     } else if (run.size() > 1) {
+      SimplifyPolylineForRaster(run, kSubpixelBits);
       DrawDashedPolyline(plot, run, series.color, series.thickness_px);
     }
     run.clear();

@@ -88,6 +88,12 @@ cv::Mat RenderFigure(const Figure& figure);
 // Writes a PNG; throws std::runtime_error naming the path when it cannot be written.
 void WritePng(const std::string& path, const cv::Mat& image);
 
+// A polyline in fixed-point pixels (`subpixel_bits` fractional bits) thinned for drawing: of
+// each run of consecutive points in one pixel column it keeps the first, the lowest, the
+// highest and the last, in their order, so the drawn line covers the same pixels. A 60 s log
+// has 12000 points for ~1500 columns; drawing them all costs 3x more for the same picture.
+void SimplifyPolylineForRaster(std::vector<cv::Point>& points, int subpixel_bits);
+
 // Ticks at multiples of a 1, 2 or 5 x 10^k step covering [lo, hi], about `target` of them.
 // Invariant: increasing, first <= lo, last >= hi, evenly spaced by the step.
 std::vector<double> NiceTicks(double lo, double hi, int target = 6);
