@@ -3,6 +3,8 @@
 #include <apriltag/apriltag.h>
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -118,6 +120,39 @@ TEST(AprilTagDetector, EmptyOrNonGreyImageGivesNoDetections) {
   cv::Mat colour;
   cv::cvtColor(ImageWithTag(1, 64, 100, 100), colour, cv::COLOR_GRAY2BGR);
   EXPECT_TRUE(detector.Detect(colour).empty()) << "colour input is the caller's to convert";
+}
+
+// One detector serves every decimation: a call's own quad_decimate gives exactly what a
+// detector built with that setting finds, and the next default call is unaffected by it.
+TEST(AprilTagDetector, PerCallDecimationEqualsADetectorBuiltWithIt) {
+  const cv::Mat image = cv::imread(kUpstreamImage, cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(image.empty()) << kUpstreamImage;
+  const cv::Rect whole(0, 0, image.cols, image.rows);
+  AprilTagDetector shared;
+  const std::vector<TagDetection> default_first = shared.Detect(image);
+  for (const float decimate : {1.0f, 3.0f, 4.0f, 1.5f}) {
+    AprilTagDetectorSettings settings;
+    settings.quad_decimate = decimate;
+    AprilTagDetector own(settings);
+    const std::vector<TagDetection> expected = own.Detect(image);
+    const std::vector<TagDetection> got = shared.Detect(image, whole, decimate);
+    SCOPED_TRACE("quad_decimate " + std::to_string(decimate));
+    ASSERT_FALSE(expected.empty());
+    ASSERT_EQ(got.size(), expected.size());
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i].id, expected[i].id);
+      EXPECT_EQ(got[i].hamming, expected[i].hamming);
+      EXPECT_EQ(got[i].decision_margin, expected[i].decision_margin);
+      for (int k = 0; k < 4; ++k) EXPECT_EQ(got[i].corners_px[k], expected[i].corners_px[k]);
+    }
+  }
+  const std::vector<TagDetection> default_again = shared.Detect(image);
+  ASSERT_EQ(default_again.size(), default_first.size());
+  for (std::size_t i = 0; i < default_again.size(); ++i) {
+    EXPECT_EQ(default_again[i].corners_px[0], default_first[i].corners_px[0]) << "the settings' decimation again";
+  }
+  EXPECT_THROW(shared.Detect(image, whole, 0.5f), std::invalid_argument);
+  EXPECT_THROW(shared.Detect(image, whole, std::numeric_limits<float>::quiet_NaN()), std::invalid_argument);
 }
 
 TEST(AprilTagDetector, MovedDetectorKeepsWorking) {
