@@ -7,7 +7,7 @@ add_library(pointguard::app ALIAS pointguard_app)
 target_include_directories(pointguard_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pointguard_app
   PUBLIC CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE pointguard::warnings)
+  PRIVATE pointguard::warnings PkgConfig::libdeflate)  # libdeflate: the plots' PNG encoder
 foreach(lib control calibration datasets perception robot_sim)
   if(TARGET pointguard::${lib})
     target_link_libraries(pointguard_app PUBLIC pointguard::${lib})

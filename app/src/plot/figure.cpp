@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "pointguard/app/plot/png_encoder.h"
 
 namespace pointguard::app {
 namespace {
@@ -456,13 +459,21 @@ cv::Mat RenderFigure(const Figure& figure) {
 }
 
 void WritePng(const std::string& path, const cv::Mat& image) {
-  bool written = false;
-  try {
-    written = cv::imwrite(path, image, {cv::IMWRITE_PNG_COMPRESSION, 6});
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": cannot write PNG: " + e.what());
+  if (image.type() != CV_8UC3) {
+    bool written = false;
+    try {
+      written = cv::imwrite(path, image, {cv::IMWRITE_PNG_COMPRESSION, 6});
+    } catch (const cv::Exception& e) {
+      throw std::runtime_error(path + ": cannot write PNG: " + e.what());
+    }
+    if (!written) throw std::runtime_error(path + ": cannot write PNG (is the directory there?)");
+    return;
   }
-  if (!written) throw std::runtime_error(path + ": cannot write PNG (is the directory there?)");
+  const std::vector<std::uint8_t> png = EncodeBgrPng(image);
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  out.close();
+  if (!out) throw std::runtime_error(path + ": cannot write PNG (is the directory there?)");
 }
 
 }  // namespace pointguard::app
