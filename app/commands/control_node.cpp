@@ -66,6 +66,11 @@ const bool kRegistered = pointguard::app::RegisterCommand(
       cmd.add_flag("--head-cameras", opts->node.head_cameras,
                    "the targets are tag cards seen by the robot's head cameras (perception-node --sim): "
                    "pointing defaults as in 'run --sim' (gaze capsule from the tag size, upright torso)");
+      cmd.add_option("--calibration", opts->node.calibration,
+                     "the targets are seen by a stereo rig fixed in B (perception-node --dataset or --camera): "
+                     "its directory with cam0/ and cam1/ sensor.yaml (a dataset works); the gaze capsules "
+                     "start at its cameras' midpoint")
+          ->excludes("--head-cameras");
       cmd.add_option("--fifo-priority", opts->node.realtime.fifo_priority,
                      "SCHED_FIFO priority of the control thread, when permitted")
           ->check(CLI::Range(1, 99))

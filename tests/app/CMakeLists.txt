@@ -34,6 +34,15 @@ pointguard_add_cli_test(dds_control_node_reports_its_loop COMMAND control-node -
 pointguard_add_cli_test(dds_control_node_rejects_an_unknown_policy COMMAND control-node --lost-target wander
   --duration 0.1 --domain 229 WILL_FAIL)
 pointguard_add_cli_test(dds_perception_node_needs_one_source COMMAND perception-node --domain 229 WILL_FAIL)
+# A fixed rig (a dataset's calibration): the gaze capsules start at its cameras, not the head.
+pointguard_add_cli_test(dds_control_node_fixed_rig COMMAND control-node --duration 0.3 --domain 228
+  --calibration ${PROJECT_SOURCE_DIR}/tests/data/euroc_mh01 --occlusion-avoidance on
+  --model ${PROJECT_SOURCE_DIR}/robot_sim/models/humanoid.yaml
+  PASS_REGEX "fixed rig .*euroc_mh01: gaze capsules start at its cameras' midpoint \\(-0.021, -0.010, 0.009\\) m in B.*control-node: ticks=[1-9][0-9]* .*invalid_steps=0")
+pointguard_add_cli_test(dds_control_node_fixed_rig_must_exist COMMAND control-node --duration 0.1 --domain 228
+  --calibration ${PROJECT_BINARY_DIR}/no-such-rig WILL_FAIL)
+pointguard_add_cli_test(dds_control_node_head_or_fixed_rig COMMAND control-node --duration 0.1 --domain 228
+  --head-cameras --calibration ${PROJECT_SOURCE_DIR}/tests/data/euroc_mh01 WILL_FAIL)
 pointguard_add_cli_test(dds_control_node_head_cameras COMMAND control-node --duration 0.3 --domain 229
   --head-cameras --occlusion-avoidance on --model ${PROJECT_SOURCE_DIR}/robot_sim/models/humanoid.yaml
   PASS_REGEX "control-node: ticks=[1-9][0-9]* .*invalid_steps=0")

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -74,6 +75,15 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
       options.model.empty() ? robot_sim::DefaultRobotModelPath() : options.model;
   const control::RobotModel model = robot_sim::LoadRobotModel(model_path);
   control::ControllerConfig config = control::ControllerConfig::FromModel(model);
+  if (options.head_cameras && !options.calibration.empty()) {
+    throw std::runtime_error("--head-cameras and --calibration " + options.calibration.string() +
+                             ": the targets are seen by the head or by a fixed rig, not both");
+  }
+  std::optional<FixedRig> fixed_rig;
+  if (!options.calibration.empty()) {
+    fixed_rig = ReadFixedRig(options.calibration);
+    ApplyPointingDefaults(fixed_rig->targets, fixed_rig->rig, false, config);
+  }
   if (options.head_cameras) {
     // The cards perception-node --sim renders, seen by the head rig at the initial posture.
     const datasets::TargetsDescription cards{"tag36h11", 0.08, {{0, datasets::Hand::kRight}, {1, datasets::Hand::kLeft}}};
@@ -83,6 +93,7 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
   }
   control::Controller controller(model, config);
   controller.SetGazeCapsulesEnabled(options.occlusion_avoidance);
+  if (fixed_rig) controller.SetGazeCapsuleOriginInB(fixed_rig->rig.CentreInB());
   robot_sim::KinematicSim sim(model, config.dt);
   sim.Reset(InitialPosture(model));
   const LostTargetResponse lost_response(model, config, options.lost_policy);
@@ -98,6 +109,11 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
                model_path.c_str(), model.num_joints(), options.domain_id, Describe(options.config).c_str(),
                std::string(perception::LostTargetPolicyName(options.lost_policy)).c_str(),
                options.occlusion_avoidance ? "on" : "off");
+  if (fixed_rig) {
+    const Eigen::Vector3d p_B = fixed_rig->rig.CentreInB();
+    std::fprintf(log, "control-node: fixed rig %s: gaze capsules start at its cameras' midpoint (%.3f, %.3f, %.3f) m in B\n",
+                 options.calibration.c_str(), p_B.x(), p_B.y(), p_B.z());
+  }
   std::fflush(log);
 
   ControlNodeReport report;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "pointguard/calibration/apriltag_family.h"
+#include "pointguard/calibration/sensor_yaml.h"
 
 namespace pointguard::app {
 
@@ -28,6 +29,18 @@ void ApplyPointingDefaults(const datasets::TargetsDescription& targets, const ca
     config.torso_rotation_mobility = 0.0;
     config.torso_translation_mobility = 0.0;
   }
+}
+
+FixedRig ReadFixedRig(const std::filesystem::path& dir, const std::filesystem::path& targets_yaml) {
+  const std::filesystem::path mav0 = std::filesystem::exists(dir / "mav0") ? dir / "mav0" : dir;
+  FixedRig fixed{calibration::ReadStereoRig(mav0 / "cam0" / "sensor.yaml", mav0 / "cam1" / "sensor.yaml"),
+                 {"tag36h11", 0.08, {{0, datasets::Hand::kRight}, {1, datasets::Hand::kLeft}}}};
+  if (!targets_yaml.empty()) {
+    fixed.targets = datasets::ReadTargetsYaml(targets_yaml);
+  } else if (std::filesystem::exists(mav0 / "targets0" / "sensor.yaml")) {
+    fixed.targets = datasets::ReadTargetsYaml(mav0 / "targets0" / "sensor.yaml");
+  }
+  return fixed;
 }
 
 }  // namespace pointguard::app

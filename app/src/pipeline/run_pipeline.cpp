@@ -524,16 +524,9 @@ RunSetup Setup(const RunOptions& o) {
       if (o.calibration.empty()) throw std::runtime_error("--camera needs --calibration DIR (cam0/sensor.yaml and cam1/sensor.yaml)");
       perception::CameraSourceSettings cs;
       perception::ParseCameraSpec(o.input, cs);
-      const fs::path dir = o.calibration;
-      const fs::path mav0 = fs::exists(dir / "mav0") ? dir / "mav0" : dir;
-      cs.rig = calibration::ReadStereoRig(mav0 / "cam0" / "sensor.yaml", mav0 / "cam1" / "sensor.yaml");
-      datasets::TargetsDescription targets{"tag36h11", 0.08, {{0, datasets::Hand::kRight}, {1, datasets::Hand::kLeft}}};
-      if (!o.targets.empty()) {
-        targets = datasets::ReadTargetsYaml(o.targets);
-      } else if (fs::exists(mav0 / "targets0" / "sensor.yaml")) {
-        targets = datasets::ReadTargetsYaml(mav0 / "targets0" / "sensor.yaml");
-      }
-      s.perception = PerceptionStage::Fixed(cs.rig, targets, ps, s.X_WB0);
+      FixedRig fixed = ReadFixedRig(o.calibration, o.targets);
+      cs.rig = fixed.rig;
+      s.perception = PerceptionStage::Fixed(cs.rig, fixed.targets, ps, s.X_WB0);
       s.source = std::make_unique<perception::CameraFrameSource>(cs);
       s.duration_ns = o.duration_s ? static_cast<std::int64_t>(std::llround(*o.duration_s * 1e9)) : 0;
       break;

@@ -46,6 +46,11 @@ struct ControlNodeOptions {
   // the controller takes `run`'s pointing defaults for them (ApplyPointingDefaults: gaze
   // capsule sized from the tag and the baseline, upright torso so the cards stay in view).
   bool head_cameras = false;
+  // The targets are seen by a stereo rig fixed in B (perception-node --dataset or --camera):
+  // its calibration directory (cam0/ and cam1/ sensor.yaml, optional targets0/). The gaze
+  // capsules then start at the rig's camera midpoint, not at the head, and the pointing
+  // defaults are `run --dataset`'s. Empty: no rig (the head's camera point, when capsules are on).
+  std::filesystem::path calibration;
   RealtimeOptions realtime;     // SCHED_FIFO and mlockall of the control thread, when permitted
 };
 

@@ -25,6 +25,8 @@
 // arc targets lie beyond the arms' reach, and leaning towards them carries the cameras up to
 // 0.17 m closer, where the two cards no longer fit in the 55 degree vertical view; a target
 // out of view is lost like a hidden one.
+#include <filesystem>
+
 #include "pointguard/calibration/camera_model.h"
 #include "pointguard/control/controller.h"
 #include "pointguard/datasets/euroc_dataset.h"
@@ -44,5 +46,17 @@ double PrintedTagHalfDiagonalM(const datasets::TargetsDescription& targets);
 // after, so every value here can still be overridden.
 void ApplyPointingDefaults(const datasets::TargetsDescription& targets, const calibration::StereoRig& rig,
                            bool head_mounted, control::ControllerConfig& config);
+
+// A stereo rig fixed in B and the cards it looks at, as `run --camera` and `control-node`
+// take them from a calibration directory.
+struct FixedRig {
+  calibration::StereoRig rig;
+  datasets::TargetsDescription targets;
+};
+
+// Reads DIR/cam0/sensor.yaml and DIR/cam1/sensor.yaml (or DIR/mav0/...: a dataset works too)
+// and the targets from `targets_yaml`, else DIR's targets0/sensor.yaml, else the default
+// cards (tag36h11, 8 cm, id 0 right, id 1 left). Errors name the file and the field.
+FixedRig ReadFixedRig(const std::filesystem::path& dir, const std::filesystem::path& targets_yaml = {});
 
 }  // namespace pointguard::app
