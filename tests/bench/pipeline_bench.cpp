@@ -129,10 +129,12 @@ void BM_DatasetRun(benchmark::State& state, Video video) {
   }
 }
 
-BENCHMARK(BM_DatasetDecodeOpenCv)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+// The goal's row and its reference run three times each and report medians: a VM's host can
+// slow one run by a quarter.
+BENCHMARK(BM_DatasetDecodeOpenCv)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_DatasetDecodeOnly)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_DatasetRun, no_video, Video::kNone)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_DatasetRun, video_mpeg4, Video::kMpeg4)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_DatasetRun, video_mpeg4, Video::kMpeg4)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_DatasetRun, video_h264, Video::kH264)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
