@@ -66,6 +66,12 @@ namespace {
 StereoTagDetectorSettings ValidatedSettings(StereoTagDetectorSettings settings, const std::string& family) {
   ValidateStereoTagDetectorSettings(settings);
   settings.detector.family = family;
+  // Decodes with more corrected bits than max_hamming are dropped, so libapriltag need not
+  // find them: its tag36h11 table holds 37 entries a code for 1 bit, 667 for 2 (0.1 s and
+  // ~9 MB to build). A kept decode comes out the same: the family's codes differ in >= 11 bits
+  // under every rotation, so no rotation of a quad within 1 bit of one code is within 2 of
+  // another, and overlapping duplicates of an id resolve to the fewest corrected bits.
+  settings.detector.max_hamming = std::min(settings.detector.max_hamming, settings.max_hamming);
   return settings;
 }
 

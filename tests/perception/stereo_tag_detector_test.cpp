@@ -261,6 +261,25 @@ TEST(StereoTagDetector, IdsNotInTargetsAreIgnoredAndWeakDecodesFiltered) {
   EXPECT_EQ(weak.weak_detections, 2);
 }
 
+// libapriltag's decode table stops at the corrected bits the detector keeps (a 2-bit table is
+// 18x larger), and the tag is found as before.
+TEST(StereoTagDetector, DecodeTableStopsAtTheCorrectedBitsItKeeps) {
+  OneFrame f = Render(Ahead(0, 0.8), 0);
+  for (const int keep : {0, 1}) {
+    StereoTagDetectorSettings settings;
+    settings.max_hamming = keep;
+    StereoTagDetector detector(f.c.rig, Targets(f.c), settings);
+    EXPECT_EQ(detector.settings().detector.max_hamming, keep);
+    const StereoDetection d = detector.Detect(f.frame);
+    const TagSighting* s = d.Find(0);
+    ASSERT_NE(s, nullptr);
+    EXPECT_EQ(s->status, SightingStatus::kTriangulated);
+  }
+  StereoTagDetectorSettings lenient;
+  lenient.max_hamming = 3;  // more than libapriltag's 2 of the detector settings: those stay
+  EXPECT_EQ(StereoTagDetector(f.c.rig, Targets(f.c), lenient).settings().detector.max_hamming, 2);
+}
+
 TEST(StereoTagDetector, WindowsFindTheSameTagAsTheFullFrame) {
   OneFrame f = Render(Ahead(0.1, 0.7));
   StereoTagDetector detector(f.c.rig, Targets(f.c));
