@@ -7,7 +7,6 @@
 #include <cstdlib>
 #include <memory>
 #include <stdexcept>
-#include <string>
 
 namespace pointguard::app {
 namespace {

@@ -65,7 +65,8 @@ class AprilTagDetector {
   // Detects only inside `window` (clipped to the image); coordinates stay those of `grey`.
   std::vector<TagDetection> Detect(const cv::Mat& grey, const cv::Rect& window);
   // The same with this call's quad decimation (>= 1) instead of the settings' one: one
-  // detector serves every decimation, so its decode table (~0.1 s to build) is built once.
+  // detector serves every decimation, so its decode table (~0.1 s to build for 2 corrected
+  // bits) is built once.
   std::vector<TagDetection> Detect(const cv::Mat& grey, const cv::Rect& window, float quad_decimate);
 
  private:

@@ -13,7 +13,8 @@
 
 namespace pointguard::app {
 
-// The PNG file's bytes. Throws std::invalid_argument unless `bgr` is a non-empty CV_8UC3.
+// The PNG file's bytes. Throws std::invalid_argument unless `bgr` is a non-empty CV_8UC3, and
+// std::runtime_error if libdeflate fails (out of memory).
 std::vector<std::uint8_t> EncodeBgrPng(const cv::Mat& bgr);
 
 }  // namespace pointguard::app
