@@ -86,7 +86,7 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
   }
   if (options.head_cameras) {
     // The cards perception-node --sim renders, seen by the head rig at the initial posture.
-    const datasets::TargetsDescription cards{"tag36h11", 0.08, {{0, datasets::Hand::kRight}, {1, datasets::Hand::kLeft}}};
+    const datasets::TargetsDescription cards = DefaultTargetCards();
     control::KinematicsWorkspace ws(model);
     control::ForwardKinematics(model, InitialPosture(model), ws);
     ApplyPointingDefaults(cards, robot_sim::HumanoidHeadRig(640, 480, 10.0, model, ws), true, config);

@@ -12,9 +12,9 @@
 #include "pointguard/app/dds/endpoints.h"
 #include "pointguard/app/dds/topics.h"
 #include "pointguard/app/pipeline/perception_stage.h"
+#include "pointguard/app/pipeline/pointing.h"
 #include "pointguard/app/pipeline/sim_world.h"
 #include "pointguard/app/runtime/stop_signal.h"
-#include "pointguard/calibration/sensor_yaml.h"
 #include "pointguard/control/kinematics.h"
 #include "pointguard/perception/frame_source.h"
 #include "pointguard/robot_sim/robot_model_file.h"
@@ -128,15 +128,9 @@ Pass OpenCameraPass(const PerceptionNodeOptions& options) {
   }
   perception::CameraSourceSettings settings;
   perception::ParseCameraSpec(options.camera, settings);
-  const fs::path mav0 = fs::exists(options.calibration / "mav0") ? options.calibration / "mav0" : options.calibration;
-  settings.rig = calibration::ReadStereoRig(mav0 / "cam0" / "sensor.yaml", mav0 / "cam1" / "sensor.yaml");
-  datasets::TargetsDescription targets{"tag36h11", 0.08, {{0, datasets::Hand::kRight}, {1, datasets::Hand::kLeft}}};
-  if (!options.targets.empty()) {
-    targets = datasets::ReadTargetsYaml(options.targets);
-  } else if (fs::exists(mav0 / "targets0" / "sensor.yaml")) {
-    targets = datasets::ReadTargetsYaml(mav0 / "targets0" / "sensor.yaml");
-  }
-  auto stage = PerceptionStage::Fixed(settings.rig, targets, options.settings, Eigen::Isometry3d::Identity());
+  const FixedRig fixed = ReadFixedRig(options.calibration, options.targets);
+  settings.rig = fixed.rig;
+  auto stage = PerceptionStage::Fixed(settings.rig, fixed.targets, options.settings, Eigen::Isometry3d::Identity());
   return {std::make_unique<perception::CameraFrameSource>(std::move(settings)), std::move(stage)};
 }
 

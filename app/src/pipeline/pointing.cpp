@@ -31,10 +31,14 @@ void ApplyPointingDefaults(const datasets::TargetsDescription& targets, const ca
   }
 }
 
+datasets::TargetsDescription DefaultTargetCards() {
+  return {"tag36h11", 0.08, {{0, datasets::Hand::kRight}, {1, datasets::Hand::kLeft}}};
+}
+
 FixedRig ReadFixedRig(const std::filesystem::path& dir, const std::filesystem::path& targets_yaml) {
   const std::filesystem::path mav0 = std::filesystem::exists(dir / "mav0") ? dir / "mav0" : dir;
   FixedRig fixed{calibration::ReadStereoRig(mav0 / "cam0" / "sensor.yaml", mav0 / "cam1" / "sensor.yaml"),
-                 {"tag36h11", 0.08, {{0, datasets::Hand::kRight}, {1, datasets::Hand::kLeft}}}};
+                 DefaultTargetCards()};
   if (!targets_yaml.empty()) {
     fixed.targets = datasets::ReadTargetsYaml(targets_yaml);
   } else if (std::filesystem::exists(mav0 / "targets0" / "sensor.yaml")) {

@@ -47,6 +47,10 @@ double PrintedTagHalfDiagonalM(const datasets::TargetsDescription& targets);
 void ApplyPointingDefaults(const datasets::TargetsDescription& targets, const calibration::StereoRig& rig,
                            bool head_mounted, control::ControllerConfig& config);
 
+// The cards pointguard prints and renders by default: tag36h11, 8 cm, id 0 for the right
+// hand, id 1 for the left.
+datasets::TargetsDescription DefaultTargetCards();
+
 // A stereo rig fixed in B and the cards it looks at, as `run --camera` and `control-node`
 // take them from a calibration directory.
 struct FixedRig {
@@ -55,8 +59,8 @@ struct FixedRig {
 };
 
 // Reads DIR/cam0/sensor.yaml and DIR/cam1/sensor.yaml (or DIR/mav0/...: a dataset works too)
-// and the targets from `targets_yaml`, else DIR's targets0/sensor.yaml, else the default
-// cards (tag36h11, 8 cm, id 0 right, id 1 left). Errors name the file and the field.
+// and the targets from `targets_yaml`, else DIR's targets0/sensor.yaml, else
+// DefaultTargetCards(). Errors name the file and the field.
 FixedRig ReadFixedRig(const std::filesystem::path& dir, const std::filesystem::path& targets_yaml = {});
 
 }  // namespace pointguard::app
