@@ -33,7 +33,6 @@ cv::Mat AnnotateStereoFrame(const control::RobotModel& model, const AnnotationIn
 }
 
 const cv::Mat& StereoFrameAnnotator::Annotate(const AnnotationInput& in) {
-  const control::RobotModel& model = model_;
   cv::Mat& image = image_;
   SideBySideInto(in.frame->left, in.frame->right, image);
   const PerceptionResult& result = *in.result;
@@ -50,18 +49,17 @@ const cv::Mat& StereoFrameAnnotator::Annotate(const AnnotationInput& in) {
   const Eigen::Vector3d p_W_camera = 0.5 * (result.X_WC0.translation() + X_WC1.translation());
 
   // The robot's capsules and spheres, as the controller models them (the head holds the cameras).
-  const std::vector<robot_sim::Occluder> body = robot_sim::RobotOccluders(model, *in.robot);
+  const std::vector<robot_sim::Occluder> body = robot_sim::RobotOccluders(model_, *in.robot);
   const Eigen::Isometry3d& X_WB = in.robot->X_WB();
   // Capsules are drawn translucent, so the tags stay visible: into a layer that holds a copy
   // of the image only where they are drawn, which is blended back over just that rectangle.
   layer_.create(image.size(), image.type());
-  std::array<std::vector<std::array<cv::Point2d, 2>>, 2> axes;
+  struct Stroke {
+    cv::Point2d a, b;
+    int thickness;
+  };
+  std::array<std::vector<Stroke>, 2> strokes;  // per eye: each capsule's axis and width
   for (int e = 0; e < 2; ++e) {
-    struct Stroke {
-      cv::Point2d a, b;
-      int thickness;
-    };
-    std::vector<Stroke> strokes;
     cv::Rect drawn;  // in the eye's half
     const double f = cameras[e]->fu;
     for (const robot_sim::Occluder& o : body) {
@@ -71,8 +69,7 @@ const cv::Mat& StereoFrameAnnotator::Annotate(const AnnotationInput& in) {
       if (!pa || !pb) continue;
       const double depth = (X_CW[e] * (0.5 * (a + b))).z();
       const int thickness = std::max(1, static_cast<int>(std::lround(2 * o.radius * f / depth)));
-      strokes.push_back({*pa, *pb, thickness});
-      axes[e].push_back({*pa, *pb});
+      strokes[e].push_back({*pa, *pb, thickness});
       // The stroke's extent: half its width, round caps and the anti-aliased fringe.
       const double reach = 0.5 * thickness + 3.0;
       const auto clamp = [](double v) { return std::clamp(v, -1e6, 1e6); };
@@ -86,14 +83,14 @@ const cv::Mat& StereoFrameAnnotator::Annotate(const AnnotationInput& in) {
     const cv::Rect region = drawn + halves[e].tl();
     image(region).copyTo(layer_(region));
     cv::Mat eye_layer = layer_(halves[e]);  // drawn as before: OpenCV clips to the eye's half
-    for (const Stroke& s : strokes) cv::line(eye_layer, s.a, s.b, kSkyBlue, s.thickness, cv::LINE_AA);
+    for (const Stroke& s : strokes[e]) cv::line(eye_layer, s.a, s.b, kSkyBlue, s.thickness, cv::LINE_AA);
     cv::Mat blended = image(region);
     cv::addWeighted(layer_(region), 0.3, blended, 0.7, 0, blended);
   }
 
   for (int e = 0; e < 2; ++e) {
     cv::Mat eye = image(halves[e]);
-    for (const auto& axis : axes[e]) DrawPolyline(eye, {axis[0], axis[1]}, kSkyBlue, 1);
+    for (const Stroke& s : strokes[e]) DrawPolyline(eye, {s.a, s.b}, kSkyBlue, 1);
     // Detections: the refined corners of every id this eye decoded.
     for (const perception::TagSighting& s : result.detection.sightings) {
       if (!s.seen[static_cast<std::size_t>(e)]) continue;
