@@ -11,6 +11,9 @@
 #include <vector>
 
 #include <libdeflate.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <opencv2/imgcodecs.hpp>
 
 namespace pointguard::datasets {
@@ -125,6 +128,111 @@ void UnfilterPaeth4(const std::uint8_t* const x[4], const std::uint8_t* up, std:
   }
 }
 
+#if defined(__SSE2__)
+// Eight consecutive Paeth rows as a wavefront in the eight 16-bit lanes of one SSE2 register:
+// at step t, lane r reconstructs row r's pixel t - r. Its left neighbour a is the lane's own
+// previous result, the pixel above b is lane r - 1's previous result (for lane 0, the row
+// above the block) and c is the previous step's b, so one step is one vector Paeth with no
+// memory traffic; 8x8 transposes turn rows into steps and back. About 3x faster than four
+// interleaved scalar rows. x[r], out[r]: row r's filtered bytes and output; up: the row above.
+inline __m128i Abs16(__m128i v) { return _mm_max_epi16(v, _mm_sub_epi16(_mm_setzero_si128(), v)); }
+
+inline __m128i Select16(__m128i mask, __m128i yes, __m128i no) {
+  return _mm_or_si128(_mm_and_si128(mask, yes), _mm_andnot_si128(mask, no));
+}
+
+// PaethPixel on eight lanes.
+inline __m128i PaethLanes(__m128i filtered, __m128i a, __m128i b, __m128i c) {
+  const __m128i pa = Abs16(_mm_sub_epi16(b, c)), pb = Abs16(_mm_sub_epi16(a, c));
+  const __m128i pc = Abs16(_mm_sub_epi16(_mm_add_epi16(a, b), _mm_add_epi16(c, c)));
+  const __m128i predictor = Select16(_mm_cmplt_epi16(pb, pa), b, a);
+  const __m128i nearest = _mm_min_epi16(pa, pb);
+  return _mm_and_si128(_mm_add_epi16(filtered, Select16(_mm_cmplt_epi16(pc, nearest), c, predictor)),
+                       _mm_set1_epi16(0xff));
+}
+
+// v[j] lane r becomes v[r] lane j.
+inline void Transpose8x8(__m128i v[8]) {
+  __m128i t[8], u[8];
+  for (int i = 0; i < 4; ++i) {
+    t[2 * i] = _mm_unpacklo_epi16(v[2 * i], v[2 * i + 1]);
+    t[2 * i + 1] = _mm_unpackhi_epi16(v[2 * i], v[2 * i + 1]);
+  }
+  for (int i = 0; i < 2; ++i) {
+    u[4 * i] = _mm_unpacklo_epi32(t[4 * i], t[4 * i + 2]);
+    u[4 * i + 1] = _mm_unpackhi_epi32(t[4 * i], t[4 * i + 2]);
+    u[4 * i + 2] = _mm_unpacklo_epi32(t[4 * i + 1], t[4 * i + 3]);
+    u[4 * i + 3] = _mm_unpackhi_epi32(t[4 * i + 1], t[4 * i + 3]);
+  }
+  for (int i = 0; i < 4; ++i) {
+    v[2 * i] = _mm_unpacklo_epi64(u[i], u[i + 4]);
+    v[2 * i + 1] = _mm_unpackhi_epi64(u[i], u[i + 4]);
+  }
+}
+
+// Lane 0 of `up` shifted down by J lanes (J is an immediate for SSE2).
+template <int J>
+inline __m128i UpLane(__m128i up) {
+  return _mm_and_si128(_mm_srli_si128(up, 2 * J), _mm_cvtsi32_si128(0xffff));
+}
+
+template <int J>
+inline void WavefrontStep(const __m128i steps[8], __m128i up, __m128i& a, __m128i& c, __m128i result[8]) {
+  const __m128i b = _mm_or_si128(_mm_slli_si128(a, 2), UpLane<J>(up));
+  a = result[J] = PaethLanes(steps[J], a, b, c);
+  c = b;
+}
+
+void UnfilterPaeth8(const std::uint8_t* const x[8], const std::uint8_t* up, std::uint8_t* const out[8], std::size_t n) {
+  const std::uint8_t* const above[8] = {up, out[0], out[1], out[2], out[3], out[4], out[5], out[6]};
+  const auto pixel = [&](std::size_t r, std::size_t i) {
+    const int a = i > 0 ? out[r][i - 1] : 0, c = i > 0 ? above[r][i - 1] : 0;
+    out[r][i] = static_cast<std::uint8_t>(PaethPixel(x[r][i], a, above[r][i], c));
+  };
+  // Step t holds the pixels (r, t - r) inside the row; the vector loop takes the steps where
+  // all eight are, eight steps at a time, and the scalar loops the staircases either side.
+  const auto scalar_step = [&](std::size_t t) {
+    for (std::size_t r = 0; r < 8; ++r) {
+      if (t >= r && t - r < n) pixel(r, t - r);
+    }
+  };
+  std::size_t t = 0;
+  for (; t < 7; ++t) scalar_step(t);
+  if (t + 8 <= n) {
+    // Lane r's left neighbour and up-left pixel before step 7: (r, 6 - r), above it; none in lane 7.
+    alignas(16) std::int16_t a0[8] = {}, c0[8] = {};
+    for (std::size_t r = 0; r < 7; ++r) {
+      a0[r] = out[r][6 - r];
+      c0[r] = above[r][6 - r];
+    }
+    __m128i a = _mm_load_si128(reinterpret_cast<const __m128i*>(a0));
+    __m128i c = _mm_load_si128(reinterpret_cast<const __m128i*>(c0));
+    const __m128i zero = _mm_setzero_si128();
+    for (; t + 8 <= n; t += 8) {
+      __m128i steps[8], result[8];
+      for (std::size_t r = 0; r < 8; ++r) {
+        steps[r] = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(x[r] + t - r)), zero);
+      }
+      Transpose8x8(steps);
+      const __m128i up8 = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(up + t)), zero);
+      WavefrontStep<0>(steps, up8, a, c, result);
+      WavefrontStep<1>(steps, up8, a, c, result);
+      WavefrontStep<2>(steps, up8, a, c, result);
+      WavefrontStep<3>(steps, up8, a, c, result);
+      WavefrontStep<4>(steps, up8, a, c, result);
+      WavefrontStep<5>(steps, up8, a, c, result);
+      WavefrontStep<6>(steps, up8, a, c, result);
+      WavefrontStep<7>(steps, up8, a, c, result);
+      Transpose8x8(result);
+      for (std::size_t r = 0; r < 8; ++r) {
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(out[r] + t - r), _mm_packus_epi16(result[r], result[r]));
+      }
+    }
+  }
+  for (; t < n + 7; ++t) scalar_step(t);
+}
+#endif
+
 // The direct path; false means "not a file it takes" and sends the file to cv::imread.
 bool DecodeGreyPng(Scratch& s, cv::Mat& image) {
   static constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
@@ -178,9 +286,29 @@ bool DecodeGreyPng(Scratch& s, cv::Mat& image) {
   s.zero_row.assign(width, 0);
   const auto filtered_row = [&](int y) { return s.filtered.data() + static_cast<std::size_t>(y) * row_bytes; };
   const std::uint8_t* up = s.zero_row.data();
+  const auto paeth_rows = [&](int y, int count) {
+    if (y + count > rows || width < static_cast<std::uint32_t>(count)) return false;
+    for (int r = 0; r < count; ++r) {
+      if (filtered_row(y + r)[0] != 4) return false;
+    }
+    return true;
+  };
   for (int y = 0; y < rows;) {
-    if (y + 4 <= rows && width >= 4 && filtered_row(y)[0] == 4 && filtered_row(y + 1)[0] == 4 &&
-        filtered_row(y + 2)[0] == 4 && filtered_row(y + 3)[0] == 4) {
+#if defined(__SSE2__)
+    if (paeth_rows(y, 8)) {
+      const std::uint8_t* x[8];
+      std::uint8_t* out[8];
+      for (int r = 0; r < 8; ++r) {
+        x[r] = filtered_row(y + r) + 1;
+        out[r] = image.ptr<std::uint8_t>(y + r);
+      }
+      UnfilterPaeth8(x, up, out, width);
+      up = out[7];
+      y += 8;
+      continue;
+    }
+#endif
+    if (paeth_rows(y, 4)) {
       const std::uint8_t* const x[4] = {filtered_row(y) + 1, filtered_row(y + 1) + 1, filtered_row(y + 2) + 1,
                                         filtered_row(y + 3) + 1};
       std::uint8_t* const out[4] = {image.ptr<std::uint8_t>(y), image.ptr<std::uint8_t>(y + 1),

@@ -112,15 +112,24 @@ void ExpectSameAsOpenCv(const fs::path& path) {
 TEST(GreyImage, MatchesOpenCvOnEveryFilterTypeSizeAndChunking) {
   const testing::ScratchDir dir;
   int files = 0;
-  // Sizes at the edges of the four-row Paeth path (width 4, 4 and 9 rows) and past them.
+  // Sizes at the edges of the four-row Paeth path (width 4, 4 and 9 rows), of the eight-row
+  // wavefront (width 8; 14 and 15, one column short of and just at a vector step; 8, 9 and 17
+  // rows) and past them.
   for (const cv::Size size : {cv::Size(1, 1), cv::Size(2, 7), cv::Size(7, 3), cv::Size(4, 4), cv::Size(4, 9),
-                              cv::Size(64, 48), cv::Size(641, 33)}) {
+                              cv::Size(8, 8), cv::Size(14, 9), cv::Size(15, 17), cv::Size(23, 16), cv::Size(64, 48),
+                              cv::Size(641, 33)}) {
     // 5: rows cycle through all five; 6: runs of five Paeth rows between Sub rows, so the
-    // four-row groups start off the multiples of four and leave single Paeth rows behind.
-    for (int filter = 0; filter <= 6; ++filter) {
+    // four-row groups start off the multiples of four and leave single Paeth rows behind;
+    // 7: runs of thirteen, eight rows at once, then four, then one.
+    for (int filter = 0; filter <= 7; ++filter) {
       for (const int level : {0, 6, 12}) {
         const cv::Mat pixels = Noise(size.height, size.width, static_cast<unsigned>(files));
-        const auto filter_of = [filter](int y) { return filter == 5 ? y % 5 : filter == 6 ? (y % 6 == 0 ? 1 : 4) : filter; };
+        const auto filter_of = [filter](int y) {
+          if (filter == 5) return y % 5;
+          if (filter == 6) return y % 6 == 0 ? 1 : 4;
+          if (filter == 7) return y % 14 == 0 ? 1 : 4;
+          return filter;
+        };
         const fs::path path = dir.path() / ("f" + std::to_string(files++) + ".png");
         WriteBytes(path, EncodePng(pixels, filter_of, level, 97));
         ExpectSameAsOpenCv(path);
