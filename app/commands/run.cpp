@@ -69,14 +69,14 @@ const bool kRegistered = app::RegisterCommand(
       cmd.add_option("--config", o->run.config_file, "YAML overriding controller, perception, dds and sim parameters");
       cmd.add_option("--model", o->run.model, "robot model YAML (default robot_sim/models/humanoid.yaml)");
       cmd.add_option("--calibration", o->run.calibration, "--camera: directory with cam0/ and cam1/ sensor.yaml (a calibrate output or a dataset)");
-      cmd.add_option("--targets", o->run.targets, "--camera: targets0 sensor.yaml (default tag36h11 ids 0 right, 1 left, 8 cm)");
+      cmd.add_option("--targets", o->run.targets, "--camera: the tags' sensor.yaml (default: the calibration's targets0/sensor.yaml if it has one, else tag36h11 ids 0 right, 1 left, 8 cm)");
       cmd.add_option("--duration", o->duration, "seconds to run (sim: default 12; datasets: whole; cameras: until Ctrl-C)");
       cmd.add_option("--occlusion-avoidance", o->occlusion, "the gaze-line capsules that keep the arms out of the view: on (default) or off")
           ->check(CLI::IsMember({"on", "off"}));
       cmd.add_flag("--walk", o->walk, "sim: walk 0.4 m towards the targets while pointing");
       cmd.add_flag("--no-video", o->no_video, "do not write stereo.mp4");
       cmd.add_option("--video-codec", o->video_codec,
-                     "stereo.mp4's codec: mpeg4 (~1.7 ms CPU a frame; VLC, mpv, QuickTime, not browsers) or h264 (plays everywhere, ~10 ms a frame)")
+                     "stereo.mp4's codec: mpeg4 (~2 ms CPU a frame; VLC, mpv, QuickTime, not browsers) or h264 (plays everywhere, ~10 ms a frame)")
           ->check(CLI::IsMember({"h264", "mpeg4"}))
           ->capture_default_str();
       cmd.add_flag("--no-plots", o->no_plots, "do not draw the PNG plots");

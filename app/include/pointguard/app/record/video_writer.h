@@ -19,7 +19,7 @@ namespace pointguard::app {
 // The codec of a run's video. H.264 plays everywhere (browsers, GitHub) but OpenCV drives
 // libx264 runs at its default preset (OpenCV 4.6 passes no encoder options): about 10 ms of
 // CPU per 1280x480 frame, more than the rest of a lockstep dataset run (bench_pipeline).
-// MPEG-4 part 2 costs about 1.7 ms a frame and plays in desktop players (VLC, mpv, ffplay,
+// MPEG-4 part 2 costs about 2 ms a frame and plays in desktop players (VLC, mpv, ffplay,
 // QuickTime) but not in browsers: `run` writes it by default, the demo writes H.264.
 enum class VideoCodec { kH264, kMpeg4 };
 const char* VideoCodecName(VideoCodec codec);                   // "h264" | "mpeg4"
