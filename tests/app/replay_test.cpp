@@ -122,6 +122,18 @@ TEST(RunReplay, UnreplayableRunsAreClearErrors) {
   EXPECT_THROW(RunReplay({.run_dir = dir.File("bare"), .check = true}, out), std::runtime_error)
       << "no summary.json";
   EXPECT_THROW(RegisterReplayKind("test_exact", [](const ReplayRequest&) {}), std::logic_error);
+  // A scenario's output has no run block: the message says what to do instead.
+  std::filesystem::create_directories(dir.File("scenario"));
+  std::filesystem::copy_file(kData + "/run/log.csv", dir.File("scenario/log.csv"));
+  std::ofstream(dir.File("scenario/summary.json")) << R"({"scenario": "arms_crossing", "ticks": 1200})";
+  try {
+    RunReplay({.run_dir = dir.File("scenario"), .check = true}, out);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("summary.json: run.kind: missing"), std::string::npos) << what;
+    EXPECT_NE(what.find("a `pointguard scenario` output: run the scenario again"), std::string::npos) << what;
+  }
 }
 
 }  // namespace

@@ -34,7 +34,12 @@ std::string ReRun(const ReplayOptions& options) {
   const nlohmann::json summary = ReadJsonFile(summary_path);
   const auto run = summary.find("run");
   if (run == summary.end() || !run->is_object() || !run->contains("kind") || !(*run)["kind"].is_string()) {
-    throw std::runtime_error(summary_path + ": run.kind: missing; expected {\"run\": {\"kind\": \"...\"}}");
+    // A scenario's summary has no run block: scenarios are deterministic, rerunning one is its replay.
+    const std::string what = summary.contains("scenario") || summary.contains("trials")
+                                 ? "; this is a `pointguard scenario` output: run the scenario again, or compare two "
+                                   "logs with --against LOG"
+                                 : "; replay takes the output of `pointguard run` or `demo`";
+    throw std::runtime_error(summary_path + ": run.kind: missing (no \"run\": {\"kind\": ...} block)" + what);
   }
   const std::string kind = (*run)["kind"].get<std::string>();
   const auto it = Registry().find(kind);
