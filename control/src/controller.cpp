@@ -1,6 +1,7 @@
 #include "pointguard/control/controller.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -57,10 +58,11 @@ constexpr NamedField kFields[] = {
     {"max_target_range", &ControllerConfig::max_target_range},
 };
 
+// The shortest text that reads back as x (0.1, not 0.10000000000000001).
 std::string Num(double x) {
   char buffer[32];
-  const int n = std::snprintf(buffer, sizeof(buffer), "%.17g", x);
-  return std::string(buffer, static_cast<size_t>(std::max(n, 0)));
+  const auto [end, error] = std::to_chars(buffer, buffer + sizeof(buffer), x);
+  return error == std::errc() ? std::string(buffer, end) : std::string("?");
 }
 
 // An orthonormal pair perpendicular to the unit vector a.
@@ -153,9 +155,12 @@ void ControllerConfig::Validate() const {
   auto require = [](bool ok, const char* field, double value, const char* what) {
     if (!ok) throw std::invalid_argument(std::string("controller config: ") + field + ": " + Num(value) + " " + what);
   };
-  require(dt > 0.0, "dt", dt, "must be positive");
+  // 10 kHz to 20 Hz: a smaller period makes a run of billions of ticks, a larger one is no
+  // longer a velocity controller.
+  require(dt >= 1e-4 && dt <= 0.05, "dt", dt, "s is not in [0.0001, 0.05]");
   require(d_b > 0.0, "d_b", d_b, "must be positive");
-  require(d_a > d_b, "d_a", d_a, "must exceed d_b");
+  require(d_a > d_b, "d_a", d_a, ("must exceed d_b (" + Num(d_b) + ")").c_str());
+  require(d_a <= 0.5, "d_a", d_a, "m: a yellow zone wider than 0.5 m would make the whole body one zone");
   require(k > 0.0, "k", k, "must be positive");
   require(task_gain > 0.0, "task_gain", task_gain, "must be positive");
   require(gaze_gain >= 0.0, "gaze_gain", gaze_gain, "must not be negative");
@@ -166,7 +171,7 @@ void ControllerConfig::Validate() const {
   require(max_damping > 0.0, "max_damping", max_damping, "must be positive");
   require(alpha_jc >= 0.0, "alpha_jc", alpha_jc, "must not be negative");
   require(alpha_ca >= 0.0, "alpha_ca", alpha_ca, "must not be negative");
-  require(d_safe >= d_a, "d_safe", d_safe, "must be at least d_a");
+  require(d_safe >= d_a, "d_safe", d_safe, ("must be at least d_a (" + Num(d_a) + ")").c_str());
   require(torso_translation_mobility >= 0.0, "torso_translation_mobility", torso_translation_mobility, "must not be negative");
   require(torso_rotation_mobility >= 0.0, "torso_rotation_mobility", torso_rotation_mobility, "must not be negative");
   require(head_mobility >= 0.0, "head_mobility", head_mobility, "must not be negative");

@@ -244,6 +244,32 @@ TEST(Controller, ConfigFromModelRejectsUnknownGains) {
   EXPECT_THROW(config.Validate(), std::invalid_argument);
 }
 
+// Each bad value is named with the value as written; an absurd one fails on its own field, not
+// on the next field that depends on it.
+void ExpectRejectedWith(const ControllerConfig& config, const char* message) {
+  try {
+    config.Validate();
+    ADD_FAILURE() << "accepted; expected: " << message;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), message);
+  }
+}
+
+TEST(Controller, ConfigValidationNamesTheBadFieldAndValue) {
+  ControllerConfig config;
+  EXPECT_NO_THROW(config.Validate());
+  config.dt = 1e-9;  // would be 5e9 ticks for a 5 s run
+  ExpectRejectedWith(config, "controller config: dt: 1e-09 s is not in [0.0001, 0.05]");
+  config.dt = 1.0;
+  ExpectRejectedWith(config, "controller config: dt: 1 s is not in [0.0001, 0.05]");
+  config = ControllerConfig{};
+  config.d_a = 1e6;
+  ExpectRejectedWith(config, "controller config: d_a: 1e+06 m: a yellow zone wider than 0.5 m would make the whole body one zone");
+  config = ControllerConfig{};
+  config.d_safe = 0.03;
+  ExpectRejectedWith(config, "controller config: d_safe: 0.03 must be at least d_a (0.04)");
+}
+
 // Occlusion avoidance protects the lines of sight of the cameras the run has: from the head's
 // camera point by default, from a point fixed in B (a dataset's T_BS) when set.
 TEST(Controller, GazeCapsulesStartAtTheHeadCameraOrAtAPointFixedInB) {
