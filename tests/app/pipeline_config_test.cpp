@@ -62,7 +62,17 @@ TEST(PipelineConfig, BadValuesNameFileFieldAndValue) {
   EXPECT_EQ(ErrorOf("dds: {enabled: maybe}"), "run.yaml: dds.enabled: 'maybe' is not true or false");
   EXPECT_EQ(ErrorOf("sim: {duration_s: 0}"), "run.yaml: sim.duration_s: 0 s is not in (0, 3600]");
   EXPECT_EQ(ErrorOf("robot: {}"), "run.yaml: robot: unknown section (known: controller, perception, dds, sim)");
-  EXPECT_EQ(ErrorOf("controller: 3"), "run.yaml: controller: is not a mapping");
+  EXPECT_EQ(ErrorOf("controller: 3"), "run.yaml: controller: '3' is not a mapping");
+  EXPECT_EQ(ErrorOf("perception: {lost_policy: forget}").rfind("run.yaml: perception.lost_policy: ", 0), 0u)
+      << ErrorOf("perception: {lost_policy: forget}");
+}
+
+// A YAML parser keeps the last of two equal keys: here that is an error, not a silent override.
+TEST(PipelineConfig, RepeatedFieldsSectionsAndComplexKeysAreErrors) {
+  EXPECT_EQ(ErrorOf("controller: {d_a: 0.05, d_a: 0.06}"), "run.yaml: controller.d_a: given twice");
+  EXPECT_EQ(ErrorOf("sim: {seed: 1}\nsim: {seed: 2}\n"), "run.yaml: sim: section given twice");
+  EXPECT_EQ(ErrorOf("? [a, b]\n: 1\n"), "run.yaml:1: a key that is not a plain name");
+  EXPECT_EQ(ErrorOf("controller:\n  ? [a, b]\n  : 1\n"), "run.yaml:2: controller: a key that is not a plain name");
 }
 
 TEST(PipelineConfig, InconsistentControllerValuesReportTheValidatorsField) {
@@ -86,6 +96,12 @@ TEST(PipelineConfig, MissingFileIsNamed) {
     FAIL() << "expected an error for a missing config file";
   } catch (const std::runtime_error& e) {
     EXPECT_EQ(std::string(e.what()), path + ": cannot read the config file");
+  }
+  try {
+    ApplyRunConfigFile(dir.path(), config);
+    FAIL() << "a directory is not a config file";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), dir.path().string() + ": is not a file (a config is one YAML file)");
   }
 }
 

@@ -1,22 +1,33 @@
 #include "pointguard/app/pipeline/run_config.h"
 
+#include <algorithm>
 #include <charconv>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
 namespace pointguard::app {
 namespace {
 
+// A mapping key as text; a key that is itself a sequence or mapping names its line.
+std::string KeyText(const YAML::Node& key, const std::string& source, const std::string& path) {
+  if (!key.IsScalar()) {
+    throw std::runtime_error(source + ":" + std::to_string(key.Mark().line + 1) + ": " +
+                             (path.empty() ? std::string() : path + ": ") + "a key that is not a plain name");
+  }
+  return key.Scalar();
+}
+
 // One mapping of the file, with its path for messages ("perception.").
 class Section {
  public:
   Section(const YAML::Node& node, std::string source, std::string path)
       : node_(node), source_(std::move(source)), path_(std::move(path)) {
-    if (!node_.IsMap()) Fail("", "is not a mapping");
+    if (!node_.IsMap()) Fail("", node_.IsScalar() ? "'" + node_.Scalar() + "' is not a mapping" : "is not a mapping");
   }
 
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
@@ -49,21 +60,26 @@ class Section {
     }
     return static_cast<int>(x);
   }
-  // Calls visit(key, value) for each entry; visit returns false for an unknown key.
+  // Calls visit(key, value) for each entry; visit returns false for an unknown key. YAML
+  // parsers keep the last of two equal keys, so a repeated one is an error, not a silent override.
   template <class Visit>
   void ForEach(Visit&& visit) const {
+    std::vector<std::string> seen;
     for (const auto& entry : node_) {
-      const std::string key = entry.first.as<std::string>();
+      const std::string key = KeyText(entry.first, source_, path_);
+      if (std::find(seen.begin(), seen.end(), key) != seen.end()) Fail(key, "given twice");
+      seen.push_back(key);
       if (!visit(key, entry.second)) Fail(key, "unknown field");
     }
   }
-  // Runs `validate`, turning its std::invalid_argument into this file's error.
+  // Runs `validate`, turning its std::invalid_argument into this file's error (at `key`, when
+  // the check is about one field).
   template <class Validate>
-  void Check(Validate&& validate) const {
+  void Check(Validate&& validate, const std::string& key = "") const {
     try {
       validate();
     } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(source_ + ": " + path_ + ": " + e.what());
+      throw std::runtime_error(source_ + ": " + (key.empty() ? path_ : path_ + "." + key) + ": " + e.what());
     }
   }
 
@@ -103,7 +119,7 @@ void ApplyPerception(const Section& s, RunConfig& config) {
       if (config.perception_latency_s < 0 || config.perception_latency_s > 1) s.Fail(key, s.Text(value, key) + " ms is not in [0, 1000]");
     } else if (key == "lost_policy") {
       const std::string text = s.Text(value, key);
-      s.Check([&] { t.lost_policy = perception::ParseLostTargetPolicy(text); });
+      s.Check([&] { t.lost_policy = perception::ParseLostTargetPolicy(text); }, key);
     } else if (key == "roi_tracking") {
       p.roi_tracking = s.Bool(value, key);
     } else if (key == "full_frame_every") {
@@ -187,8 +203,13 @@ void ApplyRunConfigText(const std::string& yaml_text, const std::string& source,
   }
   if (root.IsNull()) return;  // an empty file overrides nothing
   if (!root.IsMap()) throw std::runtime_error(source + ": the top level is not a mapping of sections");
+  std::vector<std::string> seen;
   for (const auto& entry : root) {
-    const std::string section = entry.first.as<std::string>();
+    const std::string section = KeyText(entry.first, source, "");
+    if (std::find(seen.begin(), seen.end(), section) != seen.end()) {
+      throw std::runtime_error(source + ": " + section + ": section given twice");
+    }
+    seen.push_back(section);
     const Section s(entry.second, source, section);
     if (section == "controller") {
       ApplyController(s, config.controller);
@@ -205,6 +226,10 @@ void ApplyRunConfigText(const std::string& yaml_text, const std::string& source,
 }
 
 void ApplyRunConfigFile(const std::filesystem::path& path, RunConfig& config) {
+  std::error_code error;
+  if (std::filesystem::exists(path, error) && !std::filesystem::is_regular_file(path, error)) {
+    throw std::runtime_error(path.string() + ": is not a file (a config is one YAML file)");
+  }
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path.string() + ": cannot read the config file");
   std::stringstream text;
