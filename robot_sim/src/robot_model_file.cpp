@@ -89,8 +89,11 @@ class Reader {
     if (!node.IsMap()) Fail(node, path.empty() ? "document" : path, "expected a map, got " + Text(node));
     Remember(node, path);
     const std::set<std::string> allowed(keys.begin(), keys.end());
+    std::set<std::string> seen;  // YAML parsers keep the last of two equal keys
     for (const auto& entry : node) {
+      if (!entry.first.IsScalar()) Fail(entry.first, path.empty() ? "document" : path, "a key that is not a plain name");
       const std::string key = entry.first.Scalar();
+      if (!seen.insert(key).second) Fail(entry.first, Join(path, key), "given twice");
       if (!allowed.contains(key)) Fail(entry.first, Join(path, key), "unknown field");
     }
   }

@@ -36,10 +36,15 @@ ScenarioRun::ScenarioRun(const control::RobotModel& model, const ScenarioSpec& s
                     for (const auto& [name, value] : spec.gains) {
                       if (!c.Set(name, value)) throw std::runtime_error("scenario '" + spec.name + "': gains." + name + ": unknown gain");
                     }
-                    c.Validate();
+                    try {
+                      c.Validate();
+                    } catch (const std::invalid_argument& e) {
+                      throw std::runtime_error("scenario '" + spec.name + "': " +
+                                               (spec.gains.empty() ? "" : "with its gains: ") + e.what());
+                    }
                     return c;
                   }()),
-      sim_(model, config.dt) {
+      sim_(model, controller_.config().dt) {  // the scenario's gains may set dt too
   if (!(spec.duration > 0.0) || !std::isfinite(spec.duration)) {
     throw std::runtime_error("scenario '" + spec.name + "': duration must be positive");
   }

@@ -28,7 +28,10 @@ class Reader {
     if (s.name.empty()) Fail(root["name"], "name", "must not be empty");
     s.description = root["description"] ? Text(root["description"], "description") : "scenario file " + source_;
     s.duration = Number(Required(root, "", "duration"), "duration");
-    if (!(s.duration > 0.0)) Fail(root["duration"], "duration", Value(root["duration"]) + " is not positive");
+    // An hour of 5 ms ticks is 720,000 log rows; longer is a typo, not an experiment.
+    if (!(s.duration > 0.0 && s.duration <= 3600.0)) {
+      Fail(root["duration"], "duration", Value(root["duration"]) + " s is not in (0, 3600]");
+    }
     if (const YAML::Node initial = root["initial"]) {
       ExpectMap(initial, "initial", {});
       for (const auto& entry : initial) {
@@ -90,6 +93,12 @@ class Reader {
   // An empty key list allows any key (a name -> value map).
   void ExpectMap(const YAML::Node& node, const std::string& path, std::initializer_list<const char*> keys) const {
     if (!node.IsMap()) Fail(node, path.empty() ? "document" : path, "expected a map, got " + Kind(node));
+    // YAML parsers keep the last of two equal keys: a repeated one is an error here.
+    std::set<std::string> seen;
+    for (const auto& entry : node) {
+      if (!entry.first.IsScalar()) Fail(entry.first, path.empty() ? "document" : path, "a key that is not a plain name");
+      if (!seen.insert(entry.first.Scalar()).second) Fail(entry.first, Join(path, entry.first.Scalar()), "given twice");
+    }
     if (keys.size() == 0) return;
     const std::set<std::string> allowed(keys.begin(), keys.end());
     for (const auto& entry : node) {

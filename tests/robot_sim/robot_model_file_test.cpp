@@ -146,6 +146,12 @@ TEST(RobotModelFile, UnknownFieldIsReported) {
                                        ": segments[3].primitives[0].raduis: unknown field"));
 }
 
+// YAML parsers keep the last of two equal keys; the model file must not change silently.
+TEST(RobotModelFile, RepeatedFieldIsReported) {
+  const std::string text = Mutated("radius: 0.06}\n  - name: l_shoulder", "radius: 0.06, radius: 0.5}\n  - name: l_shoulder");
+  EXPECT_THAT(ErrorOf(text), HasSubstr(": segments[3].primitives[0].radius: given twice"));
+}
+
 TEST(RobotModelFile, MissingAndMistypedFieldsAreReported) {
   EXPECT_THAT(ErrorOf(Mutated("type: prismatic, axis: [1, 0, 0],\n     limits: {lower: -50.0",
                               "type: prismatic,\n     limits: {lower: -50.0")),

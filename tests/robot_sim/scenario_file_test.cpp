@@ -68,7 +68,11 @@ TEST(ScenarioFile, MalformedFieldsNameTheFileLineFieldAndValue) {
   const std::string head = "duration: 2\n";
   const std::pair<std::string, std::string> cases[] = {
       {"events: []\n", "bad.yaml:1: duration: missing"},  // no duration at all
-      {"duration: -1\nevents: []\n", "bad.yaml:1: duration: -1 is not positive"},
+      {"duration: -1\nevents: []\n", "bad.yaml:1: duration: -1 s is not in (0, 3600]"},
+      {"duration: 1e7\nevents: []\n", "bad.yaml:1: duration: 1e7 s is not in (0, 3600]"},
+      {"duration: 2\nduration: 3\nevents: []\n", "bad.yaml:2: duration: given twice"},
+      {head + "events: []\ngains: {k: 5, k: 6}\n", "bad.yaml:3: gains.k: given twice"},
+      {head + "? [a, b]\n: 1\nevents: []\n", "bad.yaml:2: document: a key that is not a plain name"},
       {head + "events: []\nspeed: 3\n", "bad.yaml:3: speed: unknown field"},
       {head + "events:\n  - {t: 0, hand: middle, p_W: [0, 0, 1]}\n", "bad.yaml:3: events[0].hand: 'middle' is not 'right' or 'left'"},
       {head + "events:\n  - {t: 0, hand: right, p_W: [0, .nan, 1]}\n", "bad.yaml:3: events[0].p_W[1]: .nan is not finite"},
