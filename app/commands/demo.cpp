@@ -21,7 +21,7 @@ const bool kRegistered = app::RegisterCommand(
       cmd.add_option("--out", options->out, "output directory")->capture_default_str();
       cmd.add_option("--duration", options->duration_s, "simulated seconds per run")
           ->capture_default_str()
-          ->check(CLI::PositiveNumber);
+          ->check(pointguard::app::Seconds(3600.0));
       cmd.add_flag("--no-dds", (*skip)[0], "do not publish on DDS (default: loopback only)");
       cmd.add_flag("--no-compare", (*skip)[1], "skip the comparison run without occlusion avoidance");
       cmd.add_flag("--no-replay-check", (*skip)[2], "skip the bit-for-bit replay check of the main run");

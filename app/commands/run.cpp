@@ -70,7 +70,8 @@ const bool kRegistered = app::RegisterCommand(
       cmd.add_option("--model", o->run.model, "robot model YAML (default robot_sim/models/humanoid.yaml)");
       cmd.add_option("--calibration", o->run.calibration, "--camera: directory with cam0/ and cam1/ sensor.yaml (a calibrate output or a dataset)");
       cmd.add_option("--targets", o->run.targets, "--camera: the tags' sensor.yaml (default: the calibration's targets0/sensor.yaml if it has one, else tag36h11 ids 0 right, 1 left, 8 cm)");
-      cmd.add_option("--duration", o->duration, "seconds to run (sim: default 12; datasets: whole; cameras: until Ctrl-C)");
+      cmd.add_option("--duration", o->duration, "seconds to run (sim: default 12; datasets: whole; cameras: until Ctrl-C)")
+          ->check(pointguard::app::Seconds());
       cmd.add_option("--occlusion-avoidance", o->occlusion, "the gaze-line capsules that keep the arms out of the view: on (default) or off")
           ->check(CLI::IsMember({"on", "off"}));
       cmd.add_flag("--walk", o->walk, "sim: walk 0.4 m towards the targets while pointing");

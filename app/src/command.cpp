@@ -1,6 +1,8 @@
 #include "pointguard/app/command.h"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <stdexcept>
 
 namespace pointguard::app {
@@ -24,5 +26,18 @@ bool RegisterCommand(std::string name, std::string summary, CommandSetup setup) 
 }
 
 const std::vector<CommandSpec>& RegisteredCommands() { return Registry(); }
+
+CLI::Validator Seconds(double max_s) {
+  const std::string range = "(0, " + CLI::detail::to_string(max_s) + "]";
+  return CLI::Validator(
+      [max_s, range](std::string& text) -> std::string {
+        double seconds = 0;
+        const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), seconds);
+        const bool parsed = error == std::errc() && end == text.data() + text.size();
+        if (parsed && std::isfinite(seconds) && seconds > 0 && seconds <= max_s) return "";
+        return "'" + text + "' is not a number of seconds in " + range;
+      },
+      "SECONDS");
+}
 
 }  // namespace pointguard::app

@@ -33,4 +33,8 @@ bool RegisterCommand(std::string name, std::string summary, CommandSetup setup);
 // All registered subcommands, sorted by name.
 const std::vector<CommandSpec>& RegisteredCommands();
 
+// A CLI11 check for a duration in seconds: finite, positive and at most `max_s` (a day by
+// default), e.g. "--duration: 'nan' is not a number of seconds in (0, 86400]".
+CLI::Validator Seconds(double max_s = 86400.0);
+
 }  // namespace pointguard::app
