@@ -83,6 +83,34 @@ const fs::path& SmallDataset() {
   return dir;
 }
 
+// One unreadable frame is dropped with a warning and the run goes on; a dataset none of whose
+// frames can be used (here: every image is 640x480, cam0/sensor.yaml says 320x240) fails,
+// and keeps what it wrote.
+TEST(PipelineRun, ADatasetWithNoUsableFrameFailsAndKeepsItsOutputs) {
+  pointguard::testing::ScratchDir dir;
+  const fs::path dataset = dir.File("mismatched");
+  fs::copy(SmallDataset(), dataset, fs::copy_options::recursive);
+  const fs::path sensor = dataset / "mav0" / "cam0" / "sensor.yaml";
+  std::ifstream in(sensor);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::size_t at = yaml.find("resolution: [640, 480]");
+  ASSERT_NE(at, std::string::npos) << yaml;
+  yaml.replace(at, 22, "resolution: [320, 240]");
+  std::ofstream(sensor) << yaml;
+  std::ostringstream console;
+  try {
+    RunPipeline(DatasetRun(dataset.string(), dir.File("out")), console);
+    FAIL() << "a run that used no frame must fail";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(dataset.string() + ": none of its 30 frames could be used"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(fs::exists(dir.File("out/summary.json")));
+  EXPECT_TRUE(fs::exists(dir.File("out/log.csv")));
+}
+
 TEST(PipelineRun, SimLockstepIsBitIdenticalAndWritesEveryOutput) {
   pointguard::testing::ScratchDir dir;
   std::ostringstream console;

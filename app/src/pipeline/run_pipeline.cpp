@@ -7,6 +7,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iomanip>
 #include <limits>
 #include <memory>
@@ -557,7 +558,7 @@ struct LockstepResult {
   std::int64_t stopped_by_signal = 0;
 };
 
-LockstepResult RunLockstep(RunSetup& s, ClosedLoop& loop, Recorder& rec, DdsBridge& bridge, std::ostream& console) {
+LockstepResult RunLockstep(RunSetup& s, ClosedLoop& loop, Recorder& rec, DdsBridge& bridge) {
   SimulatedClock clock(s.start_ns);
   LockstepOptions lo;
   lo.control_period_ns = static_cast<std::int64_t>(std::llround(s.config.controller.dt * 1e9));
@@ -591,7 +592,8 @@ LockstepResult RunLockstep(RunSetup& s, ClosedLoop& loop, Recorder& rec, DdsBrid
           const perception::FrameStatus status = s.source->Next(frame);
           if (status == perception::FrameStatus::kEnd) break;
           if (status == perception::FrameStatus::kDropped) {
-            console << "frame dropped: " << s.source->last_error() << "\n";
+            // A warning, not the console's report: the run goes on without the frame.
+            std::cerr << "pointguard run: warning: frame dropped: " << s.source->last_error() << "\n";
             rec.CountDropped();
             break;
           }
@@ -812,7 +814,7 @@ nlohmann::json RunPipeline(const RunOptions& options, std::ostream& console) {
     summary["handoffs_dropped"] = rt.handoffs_dropped;
     summary["max_handoff_gap_ticks"] = rt.max_handoff_gap_ticks;
   } else {
-    const LockstepResult ls = RunLockstep(s, loop, rec, bridge, console);
+    const LockstepResult ls = RunLockstep(s, loop, rec, bridge);
     wall_s = ls.wall_s;
     summary["deadline_misses"] = 0;  // lockstep: the simulated clock is never late
   }
@@ -867,6 +869,14 @@ nlohmann::json RunPipeline(const RunOptions& options, std::ostream& console) {
     } catch (const std::exception& e) {
       console << "plots: " << e.what() << "\n";
     }
+  }
+  // Single unreadable frames are dropped and the run goes on; a run that could use none of its
+  // frames pointed at nothing, so it fails, its outputs kept for inspection.
+  if (perception["frames"].get<std::int64_t>() == 0 && perception["dropped_frames"].get<std::int64_t>() > 0) {
+    throw std::runtime_error(options.input + ": none of its " +
+                             std::to_string(perception["dropped_frames"].get<std::int64_t>()) +
+                             " frames could be used (the warnings above name each file and why); outputs in " +
+                             options.out);
   }
   return summary;
 }
