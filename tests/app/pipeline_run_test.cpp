@@ -111,6 +111,26 @@ TEST(PipelineRun, ADatasetWithNoUsableFrameFailsAndKeepsItsOutputs) {
   EXPECT_TRUE(fs::exists(dir.File("out/log.csv")));
 }
 
+// A run into the folder of an earlier one replaces its outputs: none of the old summary, plots
+// or video is left beside the new log, also when this run writes no plots or video.
+TEST(PipelineRun, ARunIntoAnEarlierRunsFolderLeavesNoneOfItsOutputs) {
+  pointguard::testing::ScratchDir dir;
+  fs::create_directories(dir.File("out"));
+  for (const char* old : {"summary.json", "fig7.png", "targets.png", "hand_error.png", "stereo.mp4", "notes.txt"}) {
+    std::ofstream(dir.File(std::string("out/") + old)) << "from an earlier run";
+  }
+  std::ostringstream console;
+  RunPipeline(SimRun(dir.File("out"), 0.2), console);  // no plots, no video
+  for (const char* old : {"fig7.png", "targets.png", "hand_error.png", "stereo.mp4"}) {
+    EXPECT_FALSE(fs::exists(dir.File(std::string("out/") + old))) << old;
+  }
+  std::ifstream summary(dir.File("out/summary.json"));
+  std::stringstream text;
+  text << summary.rdbuf();
+  EXPECT_EQ(text.str().find("from an earlier run"), std::string::npos) << "summary.json is this run's";
+  EXPECT_TRUE(fs::exists(dir.File("out/notes.txt"))) << "a file a run does not write is the user's";
+}
+
 TEST(PipelineRun, SimLockstepIsBitIdenticalAndWritesEveryOutput) {
   pointguard::testing::ScratchDir dir;
   std::ostringstream console;

@@ -153,6 +153,13 @@ class Recorder {
       : setup_(s), model_(s.model), ws_(s.model), annotator_(s.model) {
     fs::create_directories(s.options.out);
     const std::string out = s.options.out;
+    // A previous run's summary, plots and video in OUT would describe the old log beside this
+    // run's new one, which is truncated below: a run stopped before the end (a crash, a kill)
+    // must not leave a folder that contradicts itself. Only files a run writes are removed.
+    for (const char* stale : {"summary.json", "fig7.png", "targets.png", "hand_error.png", "stereo.mp4"}) {
+      std::error_code ignored;  // absent is fine; a real failure shows when the file is written
+      fs::remove(fs::path(out) / stale, ignored);
+    }
     LogSchema log_schema(loop.LogColumns(s.has_truth));
     std::vector<std::string> input_columns = {"tick", "now_ns", "capture_ns", "frame"};
     for (int k = 0; k < 12; ++k) input_columns.push_back("X_WF_" + std::to_string(k));
