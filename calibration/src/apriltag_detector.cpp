@@ -10,13 +10,34 @@
 #include "pointguard/calibration/apriltag_family.h"
 
 namespace pointguard::calibration {
+namespace {
+
+constexpr int kThresholdTilePx = 4;  // libapriltag thresholds the decimated image in 4x4 tiles
+
+std::string DecimateRule() {
+  return "must be in 1.." + std::to_string(static_cast<int>(kMaxQuadDecimate));
+}
+
+bool ValidDecimate(float quad_decimate) {
+  return std::isfinite(quad_decimate) && quad_decimate >= 1.0f && quad_decimate <= kMaxQuadDecimate;
+}
+
+// libapriltag's image_u8_decimate: 1.5 keeps two pixels of three, any other factor every
+// (int)factor-th pixel.
+int DecimatedLength(int length, float quad_decimate) {
+  if (quad_decimate <= 1.0f) return length;
+  if (quad_decimate == 1.5f) return length / 3 * 2;
+  return 1 + (length - 1) / static_cast<int>(quad_decimate);
+}
+
+}  // namespace
 
 void ValidateAprilTagDetectorSettings(const AprilTagDetectorSettings& settings) {
   auto fail = [](const std::string& field, const std::string& value, const std::string& rule) {
     throw std::invalid_argument("apriltag detector: " + field + ": " + value + " " + rule);
   };
-  if (!(std::isfinite(settings.quad_decimate) && settings.quad_decimate >= 1.0f)) {
-    fail("quad_decimate", std::to_string(settings.quad_decimate), "must be >= 1");
+  if (!ValidDecimate(settings.quad_decimate)) {
+    fail("quad_decimate", std::to_string(settings.quad_decimate), DecimateRule());
   }
   if (!(std::isfinite(settings.quad_sigma) && settings.quad_sigma >= 0.0f)) {
     fail("quad_sigma", std::to_string(settings.quad_sigma), "must be >= 0");
@@ -77,14 +98,19 @@ std::vector<TagDetection> AprilTagDetector::Detect(const cv::Mat& grey, const cv
 std::vector<TagDetection> AprilTagDetector::Detect(const cv::Mat& grey, const cv::Rect& window,
                                                    float quad_decimate) {
   std::vector<TagDetection> detections;
-  if (!(std::isfinite(quad_decimate) && quad_decimate >= 1.0f)) {
+  if (!ValidDecimate(quad_decimate)) {
     throw std::invalid_argument("apriltag detector: quad_decimate: " + std::to_string(quad_decimate) +
-                                " must be >= 1");
+                                " " + DecimateRule());
   }
   if (detector_ == nullptr || grey.empty() || grey.type() != CV_8UC1) return detections;
   const cv::Rect clipped = window & cv::Rect(0, 0, grey.cols, grey.rows);
   // libapriltag needs a few pixels to fit a quad at all; tinier windows cannot hold a tag.
   if (clipped.width < 8 || clipped.height < 8) return detections;
+  // Nor can one decimated under a threshold tile, which libapriltag reads beyond.
+  if (DecimatedLength(clipped.width, quad_decimate) < kThresholdTilePx ||
+      DecimatedLength(clipped.height, quad_decimate) < kThresholdTilePx) {
+    return detections;
+  }
   const cv::Mat view = grey(clipped);
   detector_->quad_decimate = quad_decimate;  // read afresh by every apriltag_detector_detect
   // libapriltag reads the pixels in place (it never writes to the input image).

@@ -27,9 +27,11 @@ void ValidateTargetPerceptionSettings(const TargetPerceptionSettings& s) {
     throw std::invalid_argument("perception: min_cell_px_decimated: " +
                                 std::to_string(s.min_cell_px_decimated) + " must be > 0");
   }
-  if (s.max_roi_decimate < 1) {
+  // Windows are searched at up to this decimation, which the detector bounds as its own.
+  if (s.max_roi_decimate < 1 || s.max_roi_decimate > calibration::kMaxQuadDecimate) {
     throw std::invalid_argument("perception: max_roi_decimate: " +
-                                std::to_string(s.max_roi_decimate) + " must be >= 1");
+                                std::to_string(s.max_roi_decimate) + " must be in 1.." +
+                                std::to_string(static_cast<int>(calibration::kMaxQuadDecimate)));
   }
   if (!(s.roi_margin_px >= 0)) {
     throw std::invalid_argument("perception: roi_margin_px: " + std::to_string(s.roi_margin_px) +

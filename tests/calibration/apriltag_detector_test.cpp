@@ -58,6 +58,47 @@ TEST(AprilTagDetector, InvalidSettingsAreRejectedByName) {
   EXPECT_THROW(AprilTagDetector{settings}, std::invalid_argument);
 }
 
+// libapriltag reads outside its buffers (a segfault at 250 on 640x480) when decimation leaves
+// under one 4 px threshold tile: the settings name the field and the value instead.
+TEST(AprilTagDetector, DecimationBeyondWhatLibapriltagSurvivesIsRejected) {
+  for (const float decimate : {250.0f, 1000.0f, 1e9f, 33.0f, std::numeric_limits<float>::infinity()}) {
+    AprilTagDetectorSettings settings;
+    settings.quad_decimate = decimate;
+    try {
+      AprilTagDetector detector(settings);
+      ADD_FAILURE() << "expected quad_decimate " << decimate << " to be rejected";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("quad_decimate: " + std::to_string(decimate) + " must be in 1..32"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  AprilTagDetector detector;
+  const cv::Mat image = ImageWithTag(5, 64, 100, 80);
+  EXPECT_THROW(detector.Detect(image, cv::Rect(0, 0, image.cols, image.rows), 250.0f),
+               std::invalid_argument);
+}
+
+// At the bound, every image and window either fits libapriltag's threshold tiles or gives no
+// detections without calling it.
+TEST(AprilTagDetector, ImagesDecimatedUnderOneThresholdTileGiveNoDetections) {
+  const cv::Mat image = ImageWithTag(5, 160, 40, 40, {640, 480});
+  AprilTagDetectorSettings coarsest;
+  coarsest.quad_decimate = kMaxQuadDecimate;
+  AprilTagDetector detector(coarsest);
+  detector.Detect(image);  // 20x15 px after decimation: searched
+  for (const int side : {8, 9, 15, 16, 17, 40, 127, 128}) {
+    for (const float decimate : {1.0f, 1.5f, 2.0f, 4.0f, kMaxQuadDecimate}) {
+      SCOPED_TRACE(std::to_string(side) + " px window at quad_decimate " + std::to_string(decimate));
+      detector.Detect(image, cv::Rect(30, 30, side, side), decimate);  // must stay in libapriltag's buffers
+    }
+  }
+  AprilTagDetectorSettings by4;
+  by4.quad_decimate = 4.0f;
+  EXPECT_TRUE(AprilTagDetector(by4).Detect(image, cv::Rect(0, 0, 15, 240)).empty())
+      << "15 px decimate to 3, under one threshold tile";
+}
+
 TEST(AprilTagDetector, SyntheticTagIsFoundWithItsIdAndCornersInLibraryOrder) {
   const int edge = 80, x = 100, y = 60;
   const cv::Mat image = ImageWithTag(42, edge, x, y);

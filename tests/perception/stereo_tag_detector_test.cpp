@@ -9,6 +9,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "pointguard/perception/target_perception.h"
 #include "pointguard/robot_sim/stereo_renderer.h"
 
 namespace pointguard::perception {
@@ -330,6 +331,31 @@ TEST(StereoTagDetector, CoarselyDecimatedWindowsGiveTheFullFrameSighting) {
     // The refined corners do not depend on where libapriltag's quad started them.
     EXPECT_LT((s->p_BT - full.p_BT).norm(), 2e-4) << "decimation " << decimate;
   }
+}
+
+// `track --decimate 1e9` and a run config's quad_decimate reach libapriltag through these
+// settings; so do ROI windows at up to max_roi_decimate.
+TEST(StereoTagDetector, DecimationLibapriltagWouldOverrunIsRejectedByName) {
+  const auto message = [](auto validate) {
+    try {
+      validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  StereoTagDetectorSettings detection;
+  detection.detector.quad_decimate = 1e9f;
+  EXPECT_NE(message([&] { ValidateStereoTagDetectorSettings(detection); })
+                .find("quad_decimate: " + std::to_string(1e9f) + " must be in 1..32"),
+            std::string::npos);
+  TargetPerceptionSettings perception;
+  perception.max_roi_decimate = 33;
+  EXPECT_NE(message([&] { ValidateTargetPerceptionSettings(perception); })
+                .find("max_roi_decimate: 33 must be in 1..32"),
+            std::string::npos);
+  perception.max_roi_decimate = 32;
+  EXPECT_EQ(message([&] { ValidateTargetPerceptionSettings(perception); }), "accepted");
 }
 
 }  // namespace

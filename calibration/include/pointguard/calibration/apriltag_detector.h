@@ -19,11 +19,15 @@ namespace pointguard::calibration {
 
 class TagFamily;
 
+// libapriltag does not check that decimation leaves a few pixels of the image, and reads
+// outside its buffers when it does not.
+inline constexpr float kMaxQuadDecimate = 32;  // a 640x480 image decimates to 20x15 px
+
 // Detector settings. The defaults are libapriltag's own (apriltag_detector_create() and
 // apriltag_detector_add_family()); a test checks that they stay equal.
 struct AprilTagDetectorSettings {
   std::string family = "tag36h11";  // see TagFamily for the supported names
-  float quad_decimate = 2.0f;       // quad search on an image decimated by this factor (>= 1)
+  float quad_decimate = 2.0f;       // quad search on an image decimated by this factor (1..32)
   float quad_sigma = 0.0f;          // Gaussian blur of the segmented image [px]; 0 = none
   bool refine_edges = true;         // snap quad edges to strong gradients at full resolution
   double decode_sharpening = 0.25;  // sharpening of the sampled payload (dimensionless)
@@ -60,11 +64,12 @@ class AprilTagDetector {
   const AprilTagDetectorSettings& settings() const { return settings_; }
 
   // Detects tags in a CV_8UC1 image (any step; no copy is made). An empty image, or one of
-  // another type, gives no detections: it is the caller's job to convert to grey.
+  // another type, gives no detections: it is the caller's job to convert to grey. So does an
+  // image under 4 px a side once decimated (too small for the search).
   std::vector<TagDetection> Detect(const cv::Mat& grey);
   // Detects only inside `window` (clipped to the image); coordinates stay those of `grey`.
   std::vector<TagDetection> Detect(const cv::Mat& grey, const cv::Rect& window);
-  // The same with this call's quad decimation (>= 1) instead of the settings' one: one
+  // The same with this call's quad decimation (1..32) instead of the settings' one: one
   // detector serves every decimation, so its decode table (~0.1 s to build for 2 corrected
   // bits) is built once.
   std::vector<TagDetection> Detect(const cv::Mat& grey, const cv::Rect& window, float quad_decimate);
