@@ -49,7 +49,10 @@ int RunScenarioCommand(const ScenarioOptions& o) {
               << "  penetrations " << s["penetrations"] << ", nan " << s["nan_count"] << ", joint-limit violations "
               << s["joint_limit_violations"] << ", min distance " << s["min_distance_m"] << " m\n"
               << "  failing seeds " << s["failing_seeds"].dump() << "\n  " << o.out << "/summary.json\n";
-    return s["failing_seeds"].empty() ? 0 : 1;
+    if (s["failing_seeds"].empty()) return 0;
+    std::cerr << "pointguard scenario: FAIL: " << s["failing_seeds"].size() << " trial(s) unsafe; rerun one with "
+              << "--random 1 --seed <seed>\n";
+    return 1;
   }
   if (o.name.empty()) throw std::runtime_error("name a scenario (see --list) or a scenario file, or use --random N");
   // A path (an existing file, or anything that looks like one) is a scenario file.
@@ -64,7 +67,11 @@ int RunScenarioCommand(const ScenarioOptions& o) {
             << "  final error right " << s["final_error_m"]["right"] << " m, left " << s["final_error_m"]["left"]
             << " m; step " << s["step_time_us"]["median"] << " us median, " << s["step_time_us"]["p99"] << " us p99\n"
             << "  " << o.out << "/log.csv, " << o.out << "/summary.json\n";
-  return s["penetrations"] == 0 && s["nan_count"] == 0 && s["joint_limit_violations"] == 0 ? 0 : 1;
+  if (s["penetrations"] == 0 && s["nan_count"] == 0 && s["joint_limit_violations"] == 0) return 0;
+  // The exit code says the run was unsafe; say so where errors go, not only in the report above.
+  std::cerr << "pointguard scenario: FAIL: " << spec.name << ": " << s["penetrations"] << " ticks with penetration, "
+            << s["nan_count"] << " NaN, " << s["joint_limit_violations"] << " joint-limit violations\n";
+  return 1;
 }
 
 const bool kRegistered = pointguard::app::RegisterCommand(

@@ -190,6 +190,8 @@ class Reader {
     o.capsule_L.b = Point(Required(node, "object", "b"), "object.b");
     o.capsule_L.radius = Number(Required(node, "object", "radius"), "object.radius");
     if (!(o.capsule_L.radius > 0.0)) Fail(node["radius"], "object.radius", Value(node["radius"]) + " is not positive");
+    // Something a hand holds: thicker than the torso is a unit slip (cm for m), not an object.
+    if (o.capsule_L.radius > 0.3) Fail(node["radius"], "object.radius", Value(node["radius"]) + " m is more than 0.3 m");
     return o;
   }
 

@@ -84,6 +84,7 @@ TEST(ScenarioFile, MalformedFieldsNameTheFileLineFieldAndValue) {
       {head + "events: []\ngains: {alpha_cb: 1}\n", "bad.yaml:3: gains.alpha_cb: 'alpha_cb' is not a controller gain"},
       {head + "events: []\nwalk: {step_length: 0}\n", "bad.yaml:3: walk.step_length: 0 is not positive"},
       {head + "events: []\nobject: {hand: right, a: [0, 0, 0], b: [0, 0, 0.1], radius: 0}\n", "object.radius: 0 is not positive"},
+      {head + "events: []\nobject: {hand: right, a: [0, 0, 0], b: [0, 0, 0.1], radius: 5}\n", "object.radius: 5 m is more than 0.3 m"},
       {head + "events: []\ngaze_capsules: maybe\n", "bad.yaml:3: gaze_capsules: 'maybe' is not true or false"},
       {head + "events: [\n", "bad.yaml:3: not valid YAML"},
   };
