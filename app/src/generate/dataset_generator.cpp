@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "pointguard/control/kinematics.h"
 #include "pointguard/datasets/euroc_dataset.h"
 #include "pointguard/robot_sim/head_rig.h"
@@ -86,6 +88,14 @@ struct SyntheticSequence::Impl {
     settings.noise_sigma = o.noise_sigma;
     settings.blur_sigma_px = o.blur_sigma_px;
     settings.gain = o.gain;
+    // The default photo is optional (opencv-doc), with a procedural wall instead; a photo the
+    // user names must be there.
+    if (!o.background_photo.empty() && !std::filesystem::is_regular_file(o.background_photo)) {
+      throw std::runtime_error("--background: '" + o.background_photo.string() + "': no such file");
+    }
+    if (!o.background_photo.empty() && cv::imread(o.background_photo.string(), cv::IMREAD_GRAYSCALE).empty()) {
+      throw std::runtime_error("--background: '" + o.background_photo.string() + "': cannot read the image");
+    }
     renderer = std::make_unique<robot_sim::StereoRenderer>(
         rig, settings,
         robot_sim::MakeBackground(
