@@ -3,6 +3,7 @@
 #include <apriltag/apriltag.h>
 #include <apriltag/common/zarray.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -30,6 +31,14 @@ int DecimatedLength(int length, float quad_decimate) {
   return 1 + (length - 1) / static_cast<int>(quad_decimate);
 }
 
+// The shortest side libapriltag's stages stay inside: one threshold tile, and half its blur
+// kernel (its convolution writes before the row's start when the kernel is over twice as long).
+int MinDecimatedSide(float quad_sigma) {
+  int kernel = static_cast<int>(4 * quad_sigma);  // as apriltag_detector_detect sizes it
+  if (kernel % 2 == 0) ++kernel;
+  return std::max(kThresholdTilePx, kernel > 1 ? kernel / 2 + 1 : 0);
+}
+
 }  // namespace
 
 void ValidateAprilTagDetectorSettings(const AprilTagDetectorSettings& settings) {
@@ -39,8 +48,10 @@ void ValidateAprilTagDetectorSettings(const AprilTagDetectorSettings& settings) 
   if (!ValidDecimate(settings.quad_decimate)) {
     fail("quad_decimate", std::to_string(settings.quad_decimate), DecimateRule());
   }
-  if (!(std::isfinite(settings.quad_sigma) && settings.quad_sigma >= 0.0f)) {
-    fail("quad_sigma", std::to_string(settings.quad_sigma), "must be >= 0");
+  if (!(std::isfinite(settings.quad_sigma) && settings.quad_sigma >= 0.0f &&
+        settings.quad_sigma <= kMaxQuadSigma)) {
+    fail("quad_sigma", std::to_string(settings.quad_sigma),
+         "must be in 0.." + std::to_string(static_cast<int>(kMaxQuadSigma)));
   }
   if (!(std::isfinite(settings.decode_sharpening) && settings.decode_sharpening >= 0.0)) {
     fail("decode_sharpening", std::to_string(settings.decode_sharpening), "must be >= 0");
@@ -106,9 +117,10 @@ std::vector<TagDetection> AprilTagDetector::Detect(const cv::Mat& grey, const cv
   const cv::Rect clipped = window & cv::Rect(0, 0, grey.cols, grey.rows);
   // libapriltag needs a few pixels to fit a quad at all; tinier windows cannot hold a tag.
   if (clipped.width < 8 || clipped.height < 8) return detections;
-  // Nor can one decimated under a threshold tile, which libapriltag reads beyond.
-  if (DecimatedLength(clipped.width, quad_decimate) < kThresholdTilePx ||
-      DecimatedLength(clipped.height, quad_decimate) < kThresholdTilePx) {
+  // Nor can one that libapriltag's stages would overrun (a threshold tile, the blur kernel).
+  const int min_side = MinDecimatedSide(settings_.quad_sigma);
+  if (DecimatedLength(clipped.width, quad_decimate) < min_side ||
+      DecimatedLength(clipped.height, quad_decimate) < min_side) {
     return detections;
   }
   const cv::Mat view = grey(clipped);

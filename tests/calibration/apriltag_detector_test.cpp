@@ -99,6 +99,50 @@ TEST(AprilTagDetector, ImagesDecimatedUnderOneThresholdTileGiveNoDetections) {
       << "15 px decimate to 3, under one threshold tile";
 }
 
+// libapriltag's quad_sigma Gaussian writes outside its rows when the kernel (4 sigma) is over
+// twice the decimated image (heap corruption at 200 on 640x480), and sizes it on the stack.
+TEST(AprilTagDetector, BlurBeyondWhatLibapriltagSurvivesIsRejected) {
+  for (const float sigma : {200.0f, 1000.0f, 1e6f, 20.5f, -1.0f, std::numeric_limits<float>::quiet_NaN()}) {
+    AprilTagDetectorSettings settings;
+    settings.quad_sigma = sigma;
+    try {
+      AprilTagDetector detector(settings);
+      ADD_FAILURE() << "expected quad_sigma " << sigma << " to be rejected";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("quad_sigma: " + std::to_string(sigma) + " must be in 0..20"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+// A blur kernel over twice the (decimated) image gives no detections without calling
+// libapriltag; one that fits is applied as before.
+TEST(AprilTagDetector, ImagesUnderHalfTheBlurKernelGiveNoDetections) {
+  const cv::Mat image = ImageWithTag(5, 160, 40, 40, {640, 480});
+  AprilTagDetectorSettings extreme;
+  extreme.quad_decimate = kMaxQuadDecimate;
+  extreme.quad_sigma = kMaxQuadSigma;
+  AprilTagDetector detector(extreme);
+  EXPECT_TRUE(detector.Detect(image).empty()) << "20x15 px after decimation, under half the 81 px kernel";
+  for (const int side : {8, 40, 41, 42, 81, 82, 83, 160}) {
+    for (const float decimate : {1.0f, 1.5f, 2.0f, 4.0f}) {
+      SCOPED_TRACE(std::to_string(side) + " px window at quad_decimate " + std::to_string(decimate));
+      detector.Detect(image, cv::Rect(30, 30, side, side), decimate);  // must stay in libapriltag's buffers
+    }
+  }
+  AprilTagDetectorSettings blurred;
+  blurred.quad_decimate = 1.0f;
+  blurred.quad_sigma = 2.0f;  // a 9 px kernel: needs 5 px
+  const cv::Mat small = ImageWithTag(5, 48, 20, 20, {100, 100});
+  AprilTagDetector blurred_detector(blurred);
+  EXPECT_EQ(blurred_detector.Detect(small).size(), 1u) << "the kernel fits: the tag is found";
+  blurred.quad_sigma = 10.0f;  // a 41 px kernel: needs 21 px
+  AprilTagDetector wide_detector(blurred);
+  EXPECT_TRUE(wide_detector.Detect(small, cv::Rect(0, 0, 100, 20)).empty()) << "20 px rows";
+  wide_detector.Detect(small, cv::Rect(0, 0, 100, 21));  // 21 px rows: searched, in bounds
+}
+
 TEST(AprilTagDetector, SyntheticTagIsFoundWithItsIdAndCornersInLibraryOrder) {
   const int edge = 80, x = 100, y = 60;
   const cv::Mat image = ImageWithTag(42, edge, x, y);

@@ -10,11 +10,17 @@ pointguard_add_cli_test(detect_prints_json_line
   PASS_REGEX "\"detections\":\\[\\{\"center\":\\[[0-9.]+,[0-9.]+\\],\"corners\":\\[\\[")
 pointguard_add_cli_test(detect_missing_image_fails
   COMMAND detect ${PROJECT_SOURCE_DIR}/tests/perception/data/no-such-image.png WILL_FAIL)
-# A decimation that libapriltag would overrun its buffers with (a segfault) is named with its
-# value instead, with a non-zero exit.
+# Settings that libapriltag would overrun its buffers with (a segfault, heap corruption) are
+# named with their value instead, with a non-zero exit.
 pointguard_add_cli_test(detect_huge_decimate_fails
   COMMAND detect --decimate 250 ${PROJECT_SOURCE_DIR}/tests/perception/data/apriltag-upstream/34139872896_defdb2f8d9_c.jpg
   WILL_FAIL)
 pointguard_add_cli_test(detect_huge_decimate_message
   COMMAND detect --decimate 250 ${PROJECT_SOURCE_DIR}/tests/perception/data/apriltag-upstream/34139872896_defdb2f8d9_c.jpg
   PASS_REGEX "quad_decimate: 250\\.0+ must be in 1\\.\\.32")
+pointguard_add_cli_test(detect_huge_blur_fails
+  COMMAND detect --blur 200 ${PROJECT_SOURCE_DIR}/tests/perception/data/apriltag-upstream/34139872896_defdb2f8d9_c.jpg
+  WILL_FAIL)
+pointguard_add_cli_test(detect_huge_blur_message
+  COMMAND detect --blur 200 ${PROJECT_SOURCE_DIR}/tests/perception/data/apriltag-upstream/34139872896_defdb2f8d9_c.jpg
+  PASS_REGEX "quad_sigma: 200\\.0+ must be in 0\\.\\.20")

@@ -19,16 +19,17 @@ namespace pointguard::calibration {
 
 class TagFamily;
 
-// libapriltag does not check that decimation leaves a few pixels of the image, and reads
-// outside its buffers when it does not.
+// libapriltag checks neither setting and reads or writes outside its buffers beyond them:
+// decimation must leave a few pixels of the image, and the blur kernel (4 sigma) fit in it.
 inline constexpr float kMaxQuadDecimate = 32;  // a 640x480 image decimates to 20x15 px
+inline constexpr float kMaxQuadSigma = 20;     // [px] as `generate --blur`
 
 // Detector settings. The defaults are libapriltag's own (apriltag_detector_create() and
 // apriltag_detector_add_family()); a test checks that they stay equal.
 struct AprilTagDetectorSettings {
   std::string family = "tag36h11";  // see TagFamily for the supported names
   float quad_decimate = 2.0f;       // quad search on an image decimated by this factor (1..32)
-  float quad_sigma = 0.0f;          // Gaussian blur of the segmented image [px]; 0 = none
+  float quad_sigma = 0.0f;          // Gaussian blur of the segmented image [px] (0..20); 0 = none
   bool refine_edges = true;         // snap quad edges to strong gradients at full resolution
   double decode_sharpening = 0.25;  // sharpening of the sampled payload (dimensionless)
   int nthreads = 1;                 // worker threads inside one detection call
@@ -65,7 +66,8 @@ class AprilTagDetector {
 
   // Detects tags in a CV_8UC1 image (any step; no copy is made). An empty image, or one of
   // another type, gives no detections: it is the caller's job to convert to grey. So does an
-  // image under 4 px a side once decimated (too small for the search).
+  // image too small for the search: under 4 px a side once decimated, or under half the blur
+  // kernel (2 quad_sigma + 1 px).
   std::vector<TagDetection> Detect(const cv::Mat& grey);
   // Detects only inside `window` (clipped to the image); coordinates stay those of `grey`.
   std::vector<TagDetection> Detect(const cv::Mat& grey, const cv::Rect& window);
