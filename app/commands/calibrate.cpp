@@ -22,7 +22,7 @@ const bool kRegistered = pointguard::app::RegisterCommand(
       cmd.add_option("--right", opts->right_glob,
                      "right images; the sorted matches of both patterns are paired in order");
       auto* chess = cmd.add_option("--chessboard", opts->chessboard,
-                                   "chessboard inner corners COLSxROWS, e.g. 9x6");
+                                   "chessboard inner corners COLSxROWS (2..100 each), e.g. 9x6");
       cmd.add_option("--square", opts->square,
                      "chessboard square edge; every output length is in this unit (use metres)");
       auto* grid = cmd.add_option("--aprilgrid", opts->aprilgrid,

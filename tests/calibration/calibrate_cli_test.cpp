@@ -161,5 +161,18 @@ TEST(CalibrateCli, MalformedBoardOptionsAreNamed) {
                 "none.yaml: cannot open for reading");
 }
 
+// A corner count past int printed only "error: stoi"; the option and its value are named.
+TEST(CalibrateCli, ChessboardCornerCountsOutOfRangeAreNamed) {
+  ScratchDir dir;
+  const std::string out = " --square 0.025 --out " + dir.path().string();
+  ExpectFailure(Calibrate("--left " + Quote(kData + "/left01.jpg") + " --right " + Quote(kData + "/right01.jpg") +
+                          " --chessboard 99999999999x6" + out),
+                "--chessboard: '99999999999x6': 99999999999 inner corners across is not in 2..100");
+  ExpectFailure(Calibrate("--make-board --chessboard 9x101" + out),
+                "--chessboard: '9x101': 101 inner corners down is not in 2..100");
+  ExpectFailure(Calibrate("--make-board --chessboard 1x6" + out),
+                "--chessboard: '1x6': 1 inner corners across is not in 2..100");
+}
+
 }  // namespace
 }  // namespace pointguard::calibration

@@ -3,6 +3,7 @@
 #include <glob.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <regex>
@@ -20,6 +21,9 @@ namespace {
 
 constexpr double kMetresPerInch = 0.0254;
 constexpr int kMaxBoardImageSide = 30000;  // [px] beyond this the board is a typo
+// Inner corners a side: OpenCV's chessboard finder needs 2, and 100 is already a typo.
+constexpr int kMinChessboardCorners = 2;
+constexpr int kMaxChessboardCorners = 100;
 
 void WriteImage(const std::filesystem::path& path, const cv::Mat& image) {
   std::filesystem::create_directories(path.parent_path());
@@ -64,13 +68,26 @@ calibration::CalibrationBoard BoardFromOptions(const CalibrateOptions& options) 
     throw std::invalid_argument("--chessboard: '" + options.chessboard +
                                 "' is not COLSxROWS (inner corners, e.g. 9x6)");
   }
+  // Parsed here, not by std::stoi, so that a count past int names the option too.
+  const auto corners = [&](const std::string& digits, const char* what) {
+    int count = 0;
+    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), count);
+    if (error != std::errc() || end != digits.data() + digits.size() || count < kMinChessboardCorners ||
+        count > kMaxChessboardCorners) {
+      throw std::invalid_argument("--chessboard: '" + options.chessboard + "': " + digits + " inner corners " +
+                                  what + " is not in " + std::to_string(kMinChessboardCorners) + ".." +
+                                  std::to_string(kMaxChessboardCorners));
+    }
+    return count;
+  };
+  const int cols = corners(match[1], "across");
+  const int rows = corners(match[2], "down");
   if (!(options.square > 0 && std::isfinite(options.square))) {
     throw std::invalid_argument("--square: the chessboard needs a positive square size (got " +
                                 std::to_string(options.square) + ")");
   }
   try {
-    return calibration::CalibrationBoard(
-        calibration::ChessboardSpec{std::stoi(match[1]), std::stoi(match[2]), options.square});
+    return calibration::CalibrationBoard(calibration::ChessboardSpec{cols, rows, options.square});
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("--chessboard ") + options.chessboard + ": " + e.what());
   }
