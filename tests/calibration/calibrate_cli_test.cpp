@@ -161,6 +161,25 @@ TEST(CalibrateCli, MalformedBoardOptionsAreNamed) {
                 "none.yaml: cannot open for reading");
 }
 
+// --dpi 1e7 made OpenCV fail to allocate 10^16 bytes: the size is refused before rendering.
+TEST(CalibrateCli, MakeBoardRefusesAPrintTooLargeToRender) {
+  ScratchDir dir;
+  const std::string out = " --out " + (dir / "print").string();
+  const CliRun huge = Calibrate("--make-board --chessboard 9x6 --square 0.025 --dpi 1e7" + out);
+  ExpectFailure(huge, "--dpi 10000000 with --square 0.025: the board image would be 11811023");  // float points
+  ExpectFailure(huge, "x88582677 px, more than 30000 a side; are the sizes in metres?");
+  ExpectFailure(Calibrate("--make-board --chessboard 9x6 --square 50" + out),
+                "--dpi 300 with --square 50: the board image would be 7086614x5314961 px");
+  ExpectFailure(Calibrate("--make-board --chessboard 9x6 --square 0.025 --dpi 2541" + out),
+                "the board image would be 30012x22509 px");  // just over the bound
+  std::ofstream(dir / "grid.yaml") << "board: aprilgrid\ntag_family: tag36h11\ncols: 6\nrows: 6\n"
+                                      "tag_size: 40\nspacing: 12\n";  // millimetres
+  ExpectFailure(Calibrate("--make-board --aprilgrid " + (dir / "grid.yaml").string() + out),
+                "--dpi 300 with " + (dir / "grid.yaml").string() +
+                    " (aprilgrid tag36h11 6x6, tag 40, spacing 12): the board image would be 3826772x3826772 px");
+  EXPECT_FALSE(std::filesystem::exists(dir / "print" / "board.png"));
+}
+
 // A corner count past int printed only "error: stoi"; the option and its value are named.
 TEST(CalibrateCli, ChessboardCornerCountsOutOfRangeAreNamed) {
   ScratchDir dir;

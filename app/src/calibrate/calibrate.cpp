@@ -6,7 +6,10 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
+#include <limits>
 #include <regex>
+#include <sstream>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
@@ -30,18 +33,41 @@ void WriteImage(const std::filesystem::path& path, const cv::Mat& image) {
   if (!cv::imwrite(path.string(), image)) throw std::runtime_error(path.string() + ": cannot write");
 }
 
+// The size of board.Render(px_per_unit) [px], without rendering: its quiet zone is as wide
+// beyond the outermost points as before the first.
+cv::Size2d RenderedSize(const calibration::CalibrationBoard& board, double px_per_unit) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  cv::Point2d low(kInf, kInf), high(-kInf, -kInf);
+  for (const cv::Point3f& point : board.points()) {
+    // Pixel edges, not RenderedPixel's centres.
+    const cv::Point2d px = board.RenderedPixel(point, px_per_unit) + cv::Point2d(0.5, 0.5);
+    low = {std::min(low.x, px.x), std::min(low.y, px.y)};
+    high = {std::max(high.x, px.x), std::max(high.y, px.y)};
+  }
+  return {high.x + low.x, high.y + low.y};
+}
+
 int MakeBoard(const calibration::CalibrationBoard& board, const CalibrateOptions& options,
               std::ostream& out) {
   if (!(options.dpi > 0 && std::isfinite(options.dpi))) {
     throw std::invalid_argument("--dpi: " + std::to_string(options.dpi) + " is not positive");
   }
   const double px_per_unit = options.dpi / kMetresPerInch;
-  const cv::Mat image = board.Render(px_per_unit);
-  if (image.cols > kMaxBoardImageSide || image.rows > kMaxBoardImageSide) {
-    throw std::invalid_argument("board: " + std::to_string(image.cols) + "x" +
-                                std::to_string(image.rows) + " px at " + std::to_string(options.dpi) +
-                                " dpi; are the sizes in metres?");
+  // Checked before rendering: Render allocates the whole image (a typo asked for petabytes).
+  const cv::Size2d size = RenderedSize(board, px_per_unit);
+  if (!(size.width <= kMaxBoardImageSide && size.height <= kMaxBoardImageSide)) {
+    std::ostringstream what;
+    what << std::setprecision(15) << "--dpi " << options.dpi << " with ";
+    if (board.is_chessboard()) {
+      what << "--square " << board.unit_size();
+    } else {
+      what << options.aprilgrid.string() << " (" << board.Describe() << ")";
+    }
+    what << ": the board image would be " << std::round(size.width) << "x" << std::round(size.height)
+         << " px, more than " << kMaxBoardImageSide << " a side; are the sizes in metres?";
+    throw std::invalid_argument(what.str());
   }
+  const cv::Mat image = board.Render(px_per_unit);
   WriteImage(options.out / "board.png", image);
   board.WriteYaml(options.out / "board.yaml");
   out << "wrote " << (options.out / "board.png").string() << " (" << image.cols << "x" << image.rows
