@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -74,9 +75,10 @@ CalibrationBoard::CalibrationBoard(const AprilGridSpec& spec) : spec_(spec) {
   const TagFamily family(spec.tag_family);  // throws naming an unknown family
   Require(spec.cols >= 1, "cols", std::to_string(spec.cols) + " tags, need at least 1");
   Require(spec.rows >= 1, "rows", std::to_string(spec.rows) + " tags, need at least 1");
-  Require(spec.cols * spec.rows >= BoardDetector::kMinTags, "rows",
-          std::to_string(spec.cols * spec.rows) + " tags, need at least " +
-              std::to_string(BoardDetector::kMinTags));
+  // In 64 bits: a board file's cols * rows (or first_id + that) can pass int.
+  const std::int64_t tags = std::int64_t{spec.cols} * spec.rows;
+  Require(tags >= BoardDetector::kMinTags, "rows",
+          std::to_string(tags) + " tags, need at least " + std::to_string(BoardDetector::kMinTags));
   Require(std::isfinite(spec.tag_size) && spec.tag_size > 0, "tag_size",
           Format(spec.tag_size) + " is not a positive length");
   const double cell = spec.tag_size / family.width_at_border();
@@ -84,9 +86,9 @@ CalibrationBoard::CalibrationBoard(const AprilGridSpec& spec) : spec_(spec) {
   Require(std::isfinite(spec.spacing) && spec.spacing >= min_spacing * (1 - 1e-9), "spacing",
           Format(spec.spacing) + " leaves no white ring between tags; need at least " +
               Format(min_spacing) + " (" + std::to_string(2 * RingCells(family)) + " cells)");
-  Require(spec.first_id >= 0 && spec.first_id + spec.cols * spec.rows <= family.size(), "first_id",
-          std::to_string(spec.first_id) + " + " + std::to_string(spec.cols * spec.rows) +
-              " tags exceeds the " + std::to_string(family.size()) + " ids of " + spec.tag_family);
+  Require(spec.first_id >= 0 && spec.first_id + tags <= family.size(), "first_id",
+          std::to_string(spec.first_id) + " + " + std::to_string(tags) + " tags exceeds the " +
+              std::to_string(family.size()) + " ids of " + spec.tag_family);
   const double pitch = spec.tag_size + spec.spacing;
   for (int row = 0; row < spec.rows; ++row) {
     for (int col = 0; col < spec.cols; ++col) {

@@ -89,5 +89,23 @@ TEST(CalibrationBoard, ImpossibleBoardsAreRejectedByField) {
   EXPECT_THROW(CalibrationBoard::ReadYaml(missing), std::runtime_error);
 }
 
+// cols * rows overflowed int: 70000x70000 was reported as "0 + 605032704 tags".
+TEST(CalibrationBoard, TagCountPastIntIsReportedAsItIs) {
+  ScratchDir dir;
+  const auto path = dir.Write("board.yaml", "board: aprilgrid\ntag_family: tag36h11\ncols: 70000\n"
+                                            "rows: 70000\ntag_size: 0.04\nspacing: 0.012\n");
+  try {
+    CalibrationBoard::ReadYaml(path);
+    ADD_FAILURE() << "70000x70000 tags must be rejected";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string() +
+                                         ": first_id: 0 + 4900000000 tags exceeds the 587 ids of tag36h11"),
+              std::string::npos)
+        << e.what();
+  }
+  // 4 * 1073741849 wrapped to 100 tags, which passed, and its points exhausted memory.
+  EXPECT_THROW(CalibrationBoard(AprilGridSpec{"tag36h11", 4, 1073741849, 0.04, 0.012, 0}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace pointguard::calibration
