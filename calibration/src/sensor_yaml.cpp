@@ -16,6 +16,7 @@ namespace pointguard::calibration {
 namespace {
 
 constexpr double kRigidTolerance = 1e-6;  // |R^T R - I|, |det R - 1|: EuRoC prints 12 digits
+constexpr double kMinBaselineM = 1e-3;   // a stereo rig's cameras 1 mm apart at least
 
 Eigen::Isometry3d ReadPose(const YamlFile& file, const YAML::Node& root, const std::string& field) {
   int cols = 4;
@@ -130,6 +131,13 @@ StereoRig ReadStereoRig(const std::filesystem::path& cam0_yaml,
   rig.X_BC0 = s0.X_BS;
   rig.X_BC1 = s1.X_BS;
   rig.rate_hz = s0.rate_hz;
+  // Cameras at one place see no disparity: depth is undefined and detection silently fails
+  // (a cam1/sensor.yaml copied from cam0's is the usual cause).
+  if (rig.BaselineM() < kMinBaselineM) {
+    throw std::runtime_error(cam1_yaml.string() + ": T_BS: baseline |t_C0C1| to " + cam0_yaml.string() +
+                             " is " + FormatDouble(rig.BaselineM()) + " m, under " +
+                             FormatDouble(kMinBaselineM) + " m: the cameras are at one place");
+  }
   return rig;
 }
 

@@ -119,6 +119,34 @@ TEST(SensorYaml, StereoRigRoundTripKeepsTheRigInvariant) {
   EXPECT_EQ(read.rate_hz, 20);
 }
 
+// A cam1/sensor.yaml equal to cam0's was accepted, and detection then read 0 %.
+TEST(SensorYaml, StereoRigWithoutABaselineIsRejectedNamingBothFiles) {
+  ScratchDir dir;
+  StereoRig rig;
+  rig.cam0 = ExampleSensor().camera;
+  rig.cam1 = rig.cam0;
+  rig.X_BC0 = ExampleSensor().X_BS;
+  rig.X_BC1 = rig.X_BC0;
+  const auto cam0 = dir / "cam0/sensor.yaml";
+  const auto cam1 = dir / "cam1/sensor.yaml";
+  WriteStereoRig(cam0, cam1, rig);
+  try {
+    ReadStereoRig(cam0, cam1);
+    ADD_FAILURE() << "a zero baseline must be rejected";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(cam1.string() + ": T_BS: baseline |t_C0C1| to " + cam0.string() +
+                                         " is 0 m, under 0.001 m"),
+              std::string::npos)
+        << e.what();
+  }
+  rig.X_BC1 = rig.X_BC0 * Eigen::Translation3d(0, 0.0009, 0);
+  WriteStereoRig(cam0, cam1, rig);
+  EXPECT_THROW(ReadStereoRig(cam0, cam1), std::runtime_error) << "0.9 mm";
+  rig.X_BC1 = rig.X_BC0 * Eigen::Translation3d(0, 0.0011, 0);
+  WriteStereoRig(cam0, cam1, rig);
+  EXPECT_NEAR(ReadStereoRig(cam0, cam1).BaselineM(), 0.0011, 1e-12);
+}
+
 TEST(SensorYaml, MissingFieldIsNamed) {
   ExpectRejected(EurocWith("intrinsics: [458.654, 457.296, 367.215, 248.375] #fu, fv, cu, cv\n", ""),
                  "intrinsics: missing");
