@@ -287,6 +287,13 @@ TargetsDescription ReadTargetsYaml(const fs::path& path) {
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(file + ": " + e.what());
     }
+    // Each hand follows one tag: a second one for the same hand would be followed instead.
+    for (std::size_t j = 0; j < targets.targets.size(); ++j) {
+      if (targets.targets[j].hand != target.hand) continue;
+      throw std::runtime_error(file + ": " + field + ".hand: '" + hand + "' is already the hand of targets[" +
+                               std::to_string(j) + "] (id " + std::to_string(targets.targets[j].id) +
+                               "); one target per hand");
+    }
     targets.targets.push_back(target);
   }
   return targets;

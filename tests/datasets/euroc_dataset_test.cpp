@@ -308,6 +308,17 @@ TEST(EurocDataset, TargetsYamlErrorsNameTheField) {
   ExpectOpenError(dir, {"tag_size", "-0.08"});
 }
 
+// Two targets for one hand were accepted, and a run followed the wrong tag.
+TEST(EurocDataset, TargetsYamlAllowsOneTargetPerHand) {
+  const fs::path dir = WriteSmallDataset("targets_hands");
+  const fs::path yaml = dir / "mav0" / "targets0" / "sensor.yaml";
+  ReplaceInFile(yaml, "id: 7, hand: left", "id: 7, hand: right");
+  ExpectOpenError(dir, {"targets0/sensor.yaml: targets[1].hand: 'right' is already the hand of targets[0] (id 3)"});
+  ReplaceInFile(yaml, "id: 7, hand: right", "id: 7, hand: left");
+  ReplaceInFile(yaml, "id: 7, hand: left}\n", "id: 7, hand: left}\n  - {id: 9, hand: left}\n");
+  ExpectOpenError(dir, {"targets0/sensor.yaml: targets[2].hand: 'left' is already the hand of targets[1] (id 7)"});
+}
+
 TEST(EurocDataset, GroundTruthForAnUnknownTargetIsAnError) {
   const fs::path dir = WriteSmallDataset("truth_id");
   ReplaceInFile(dir / "mav0" / "targets0" / "data.csv", "1100000000,7,", "1100000000,8,");
