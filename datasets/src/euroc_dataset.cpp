@@ -40,13 +40,21 @@ struct CameraIndex {
   std::vector<int> lines;
 };
 
+// Column 0 of every data file: nanoseconds since the epoch, never negative (a negative first
+// stamp made a run span 1.6e18 ns).
+std::int64_t Timestamp(const CsvReader& csv) {
+  const std::int64_t t_ns = csv.Int64(0, "timestamp [ns]");
+  if (t_ns < 0) throw csv.Error("timestamp [ns]: " + std::to_string(t_ns) + " is negative");
+  return t_ns;
+}
+
 // cam?/data.csv: strictly increasing timestamps, each naming an existing image.
 CameraIndex ReadCameraCsv(const fs::path& camera_dir) {
   CameraIndex index;
   CsvReader csv(camera_dir / "data.csv");
   while (csv.Next()) {
     csv.ExpectFields(2, "timestamp [ns],filename");
-    const std::int64_t t_ns = csv.Int64(0, "timestamp [ns]");
+    const std::int64_t t_ns = Timestamp(csv);
     if (!index.t_ns.empty() && t_ns <= index.t_ns.back()) {
       throw csv.Error("timestamp " + std::to_string(t_ns) + " is not after " +
                       std::to_string(index.t_ns.back()) + " (line " +
@@ -109,7 +117,7 @@ std::vector<TargetPoint> ReadTruthCsv(const fs::path& path, const TargetsDescrip
   while (csv.Next()) {
     csv.ExpectFields(5, kTruthHeader.substr(1));
     TargetPoint row;
-    row.t_ns = csv.Int64(0, "timestamp [ns]");
+    row.t_ns = Timestamp(csv);
     row.id = csv.Int(1, "id");
     row.p_BT = {csv.Double(2, "p_BT_x"), csv.Double(3, "p_BT_y"), csv.Double(4, "p_BT_z")};
     CheckTarget(csv, targets, row.id);
@@ -125,7 +133,7 @@ std::vector<CornerTruth> ReadCornersCsv(const fs::path& path, const TargetsDescr
   while (csv.Next()) {
     csv.ExpectFields(13, kCornersHeader.substr(1));
     CornerTruth row;
-    row.t_ns = csv.Int64(0, "timestamp [ns]");
+    row.t_ns = Timestamp(csv);
     row.id = csv.Int(1, "id");
     row.camera = csv.Int(2, "camera");
     if (row.camera != 0 && row.camera != 1) {

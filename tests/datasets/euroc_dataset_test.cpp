@@ -319,6 +319,16 @@ TEST(EurocDataset, TargetsYamlAllowsOneTargetPerHand) {
   ExpectOpenError(dir, {"targets0/sensor.yaml: targets[2].hand: 'left' is already the hand of targets[1] (id 7)"});
 }
 
+// A first timestamp of -5 was accepted, and a run then spanned 1.6e18 ns.
+TEST(EurocDataset, NegativeTimestampIsAnError) {
+  const fs::path dir = WriteSmallDataset("negative_time");
+  ReplaceInFile(dir / "mav0" / "cam0" / "data.csv", "1000000000,1000000000.png", "-5,1000000000.png");
+  ExpectOpenError(dir, {"cam0/data.csv:2: timestamp [ns]: -5 is negative"});
+  const fs::path truth_dir = WriteSmallDataset("negative_truth_time");
+  ReplaceInFile(truth_dir / "mav0" / "targets0" / "data.csv", "1000000000,3,", "-5,3,");
+  ExpectOpenError(truth_dir, {"targets0/data.csv:2: timestamp [ns]: -5 is negative"});
+}
+
 TEST(EurocDataset, GroundTruthForAnUnknownTargetIsAnError) {
   const fs::path dir = WriteSmallDataset("truth_id");
   ReplaceInFile(dir / "mav0" / "targets0" / "data.csv", "1100000000,7,", "1100000000,8,");
