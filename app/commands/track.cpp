@@ -65,7 +65,7 @@ const bool kRegistered = pointguard::app::RegisterCommand(
       cmd.add_option("--min-margin", detection.min_decision_margin,
                      "drop decodes with a smaller decision margin")
           ->capture_default_str();
-      cmd.add_option("--max-hamming", detection.max_hamming, "drop decodes with more corrected bits")
+      cmd.add_option("--max-hamming", detection.max_hamming, "drop decodes with more corrected bits (0..3)")
           ->capture_default_str();
       cmd.add_option("--max-depth", detection.max_depth_m, "reject targets further than this [m]")
           ->capture_default_str();

@@ -358,5 +358,24 @@ TEST(StereoTagDetector, DecimationLibapriltagWouldOverrunIsRejectedByName) {
   EXPECT_EQ(message([&] { ValidateTargetPerceptionSettings(perception); }), "accepted");
 }
 
+// `track --max-hamming 9` was accepted while `detect --max-hamming 9` was rejected.
+TEST(StereoTagDetector, MaxHammingHasTheDetectorsRange) {
+  for (const int bad : {9, 4, -1}) {
+    StereoTagDetectorSettings settings;
+    settings.max_hamming = bad;
+    try {
+      ValidateStereoTagDetectorSettings(settings);
+      ADD_FAILURE() << "max_hamming " << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("max_hamming: " + std::to_string(bad) + " must be in 0..3"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  StereoTagDetectorSettings lenient;
+  lenient.max_hamming = 3;
+  EXPECT_NO_THROW(ValidateStereoTagDetectorSettings(lenient));
+}
+
 }  // namespace
 }  // namespace pointguard::perception
