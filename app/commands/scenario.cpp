@@ -43,6 +43,9 @@ int RunScenarioCommand(const ScenarioOptions& o) {
     throw std::runtime_error("--mode: '" + o.mode + "' is not 'paper' or 'multi-pair'");
   }
   if (o.random > 0) {
+    if (!o.name.empty()) {
+      throw std::runtime_error("--random: the campaign draws its own trials; it takes no scenario ('" + o.name + "')");
+    }
     const nlohmann::json s = pointguard::app::RunCampaign(model, config, o.random, o.seed, o.out);
     std::cout << "campaign: " << s["trials"] << " trials (seed " << o.seed << ", mode " << s["mode"].get<std::string>()
               << "), " << s["ticks"] << " ticks\n"

@@ -51,7 +51,15 @@ class Reader {
     const YAML::Node events = Required(root, "", "events");
     if (!events.IsNull()) {
       if (!events.IsSequence()) Fail(events, "events", "expected a sequence, got " + Kind(events));
-      for (size_t i = 0; i < events.size(); ++i) s.events.push_back(ReadEvent(events[i], "events[" + std::to_string(i) + "]"));
+      for (size_t i = 0; i < events.size(); ++i) {
+        const std::string path = "events[" + std::to_string(i) + "]";
+        s.events.push_back(ReadEvent(events[i], path));
+        // An event the run never reaches is a typo in t or in duration, not a no-op.
+        if (s.events.back().t > s.duration) {
+          Fail(events[i]["t"], path + ".t", Value(events[i]["t"]) + " s is after the scenario's end (duration " +
+                                                Value(root["duration"]) + " s)");
+        }
+      }
     }
     if (const YAML::Node walk = root["walk"]) s.walk = ReadWalk(walk);
     if (const YAML::Node gaze = root["gaze_capsules"]) s.gaze_capsules = Bool(gaze, "gaze_capsules");

@@ -8,6 +8,9 @@ endif()
 # (clear error, non-zero exit), and one fast run of a built-in scenario and of the example file.
 pointguard_add_cli_test(scenario_list COMMAND scenario --list PASS_REGEX "target_inside_body.*occlusion_avoidance")
 pointguard_add_cli_test(scenario_unknown_name_fails COMMAND scenario no_such_scenario --out ${PROJECT_BINARY_DIR}/test-out/scenario-unknown WILL_FAIL)
+# The campaign draws its own trials: a scenario name beside --random is a mistake, not ignored.
+pointguard_add_cli_test(scenario_random_with_a_name_fails COMMAND scenario arms_crossing --random 1
+  --out scenario-random-with-name WILL_FAIL)
 pointguard_add_cli_test(scenario_unknown_name_message COMMAND scenario no_such_scenario --out ${PROJECT_BINARY_DIR}/test-out/scenario-unknown
   PASS_REGEX "unknown scenario 'no_such_scenario' \\(known: target_inside_body")
 pointguard_add_cli_test(scenario_missing_file_fails COMMAND scenario /no/such/scenario.yaml WILL_FAIL)

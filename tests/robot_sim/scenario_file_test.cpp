@@ -78,6 +78,7 @@ TEST(ScenarioFile, MalformedFieldsNameTheFileLineFieldAndValue) {
       {head + "events:\n  - {t: 0, hand: right, p_W: [0, .nan, 1]}\n", "bad.yaml:3: events[0].p_W[1]: .nan is not finite"},
       {head + "events:\n  - {t: 0, hand: right, p_W: [0, 1]}\n", "bad.yaml:3: events[0].p_W: expected [x, y, z]"},
       {head + "events:\n  - {t: -1, hand: right, p_W: [0, 0, 1]}\n", "bad.yaml:3: events[0].t: -1 is negative"},
+      {head + "events:\n  - {t: 50, hand: right, p_W: [0, 0, 1]}\n", "bad.yaml:3: events[0].t: 50 s is after the scenario's end (duration 2 s)"},
       {head + "events:\n  - {t: 0, hand: right}\n", "events[0].p_W: missing"},
       {head + "events: []\ninitial: {r_elbo: -1}\n", "bad.yaml:3: initial.r_elbo: 'r_elbo' is not a joint"},
       {head + "events: []\ninitial: {r_elbow: 1.0}\n", "bad.yaml:3: initial.r_elbow: 1.0 is outside the joint's limits [-2.5, 0]"},
