@@ -59,8 +59,8 @@ void ValidateAprilTagDetectorSettings(const AprilTagDetectorSettings& settings) 
   if (settings.nthreads < 1 || settings.nthreads > 64) {
     fail("nthreads", std::to_string(settings.nthreads), "must be in 1..64");
   }
-  if (settings.max_hamming < 0 || settings.max_hamming > 3) {
-    fail("max_hamming", std::to_string(settings.max_hamming), "must be in 0..3");
+  if (settings.max_hamming < 0 || settings.max_hamming > kMaxHamming) {
+    fail("max_hamming", std::to_string(settings.max_hamming), "must be in 0.." + std::to_string(kMaxHamming));
   }
 }
 

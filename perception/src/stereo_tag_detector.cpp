@@ -47,10 +47,10 @@ void ValidateStereoTagDetectorSettings(const StereoTagDetectorSettings& s) {
   };
   calibration::ValidateAprilTagDetectorSettings(s.detector);
   if (!(s.min_decision_margin >= 0)) fail("min_decision_margin", s.min_decision_margin, "must be >= 0");
-  // The same range as the detector's own (detect --max-hamming): libapriltag corrects at most 3.
-  if (s.max_hamming < 0 || s.max_hamming > 3) {
+  // The same range as the detector's own (detect --max-hamming).
+  if (s.max_hamming < 0 || s.max_hamming > calibration::kMaxHamming) {
     throw std::invalid_argument("stereo tag detector: max_hamming: " + std::to_string(s.max_hamming) +
-                                " must be in 0..3");
+                                " must be in 0.." + std::to_string(calibration::kMaxHamming));
   }
   if (!(s.max_epipolar_error_px > 0)) fail("max_epipolar_error_px", s.max_epipolar_error_px, "must be > 0");
   if (!(s.min_depth_m >= 0)) fail("min_depth_m", s.min_depth_m, "must be >= 0");

@@ -58,20 +58,23 @@ TEST(AprilTagDetector, InvalidSettingsAreRejectedByName) {
   EXPECT_THROW(AprilTagDetector{settings}, std::invalid_argument);
 }
 
+// Building a detector with `settings` throws, naming what `message` says.
+void ExpectRejected(const AprilTagDetectorSettings& settings, const std::string& message) {
+  try {
+    AprilTagDetector detector(settings);
+    ADD_FAILURE() << "expected to be rejected: " << message;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+  }
+}
+
 // libapriltag reads outside its buffers (a segfault at 250 on 640x480) when decimation leaves
 // under one 4 px threshold tile: the settings name the field and the value instead.
 TEST(AprilTagDetector, DecimationBeyondWhatLibapriltagSurvivesIsRejected) {
   for (const float decimate : {250.0f, 1000.0f, 1e9f, 33.0f, std::numeric_limits<float>::infinity()}) {
     AprilTagDetectorSettings settings;
     settings.quad_decimate = decimate;
-    try {
-      AprilTagDetector detector(settings);
-      ADD_FAILURE() << "expected quad_decimate " << decimate << " to be rejected";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("quad_decimate: " + std::to_string(decimate) + " must be in 1..32"),
-                std::string::npos)
-          << e.what();
-    }
+    ExpectRejected(settings, "quad_decimate: " + std::to_string(decimate) + " must be in 1..32");
   }
   AprilTagDetector detector;
   const cv::Mat image = ImageWithTag(5, 64, 100, 80);
@@ -105,14 +108,7 @@ TEST(AprilTagDetector, BlurBeyondWhatLibapriltagSurvivesIsRejected) {
   for (const float sigma : {200.0f, 1000.0f, 1e6f, 20.5f, -1.0f, std::numeric_limits<float>::quiet_NaN()}) {
     AprilTagDetectorSettings settings;
     settings.quad_sigma = sigma;
-    try {
-      AprilTagDetector detector(settings);
-      ADD_FAILURE() << "expected quad_sigma " << sigma << " to be rejected";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("quad_sigma: " + std::to_string(sigma) + " must be in 0..20"),
-                std::string::npos)
-          << e.what();
-    }
+    ExpectRejected(settings, "quad_sigma: " + std::to_string(sigma) + " must be in 0..20");
   }
 }
 

@@ -90,11 +90,14 @@ struct SyntheticSequence::Impl {
     settings.gain = o.gain;
     // The default photo is optional (opencv-doc), with a procedural wall instead; a photo the
     // user names must be there.
-    if (!o.background_photo.empty() && !std::filesystem::is_regular_file(o.background_photo)) {
-      throw std::runtime_error("--background: '" + o.background_photo.string() + "': no such file");
-    }
-    if (!o.background_photo.empty() && cv::imread(o.background_photo.string(), cv::IMREAD_GRAYSCALE).empty()) {
-      throw std::runtime_error("--background: '" + o.background_photo.string() + "': cannot read the image");
+    if (!o.background_photo.empty()) {
+      const std::string photo = o.background_photo.string();
+      if (!std::filesystem::is_regular_file(o.background_photo)) {
+        throw std::runtime_error("--background: '" + photo + "': no such file");
+      }
+      if (cv::imread(photo, cv::IMREAD_GRAYSCALE).empty()) {
+        throw std::runtime_error("--background: '" + photo + "': cannot read the image");
+      }
     }
     renderer = std::make_unique<robot_sim::StereoRenderer>(
         rig, settings,

@@ -23,6 +23,8 @@ class TagFamily;
 // decimation must leave a few pixels of the image, and the blur kernel (4 sigma) fit in it.
 inline constexpr float kMaxQuadDecimate = 32;  // a 640x480 image decimates to 20x15 px
 inline constexpr float kMaxQuadSigma = 20;     // [px] as `generate --blur`
+// The most bits a decode may correct: libapriltag builds its decode tables up to 3.
+inline constexpr int kMaxHamming = 3;
 
 // Detector settings. The defaults are libapriltag's own (apriltag_detector_create() and
 // apriltag_detector_add_family()); a test checks that they stay equal.
