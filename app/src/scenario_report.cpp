@@ -96,9 +96,9 @@ nlohmann::json ControllerParamsJson(const control::ControllerConfig& c) {
       {"avoidance_damping", c.avoidance_damping}, {"torso_translation_mobility", c.torso_translation_mobility},
       {"torso_rotation_mobility", c.torso_rotation_mobility}, {"head_mobility", c.head_mobility},
       {"arm_mobility", c.arm_mobility}, {"gaze_task_weight", c.gaze_task_weight},
-      {"safety_filter", c.safety_filter}, {"damper_speed", c.damper_speed}, {"damper_stop", c.damper_stop},
-      {"joint_limit_rate", c.joint_limit_rate}, {"gaze_margin", c.gaze_margin}, {"gaze_radius", c.gaze_radius},
-      {"grasp_radius", c.grasp_radius}, {"max_target_range", c.max_target_range}};
+      {"safety_filter", c.safety_filter}, {"contact_goals", c.contact_goals}, {"damper_speed", c.damper_speed},
+      {"damper_stop", c.damper_stop}, {"joint_limit_rate", c.joint_limit_rate}, {"gaze_margin", c.gaze_margin},
+      {"gaze_radius", c.gaze_radius}, {"grasp_radius", c.grasp_radius}, {"max_target_range", c.max_target_range}};
   return p;
 }
 

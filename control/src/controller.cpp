@@ -122,6 +122,10 @@ bool ControllerConfig::Set(std::string_view name, double value) {
     safety_filter = value != 0.0;
     return true;
   }
+  if (name == "contact_goals") {
+    contact_goals = value != 0.0;
+    return true;
+  }
   for (const NamedField& f : kFields) {
     if (name == f.name) {
       this->*f.field = value;
@@ -138,7 +142,7 @@ ControllerConfig ControllerConfig::FromModel(const RobotModel& model) {
   config.k = model.parameters().k;
   for (const auto& [name, value] : model.parameters().gains) {
     if (!config.Set(name, value)) {
-      std::string known = "safety_filter";
+      std::string known = "safety_filter, contact_goals";
       for (const NamedField& f : kFields) known += std::string(", ") + f.name;
       throw ModelError("parameters.gains." + name + ": unknown gain (known: " + known + ")");
     }
@@ -234,6 +238,24 @@ Controller::Controller(const RobotModel& model, const ControllerConfig& config)
   mobility_ = base_mobility_;
   avoid_mobility_ = mobility_.cwiseProduct(avoidance_);
 
+  // Contact goals: each hand's segments and the torso segments its pairs reach.
+  for (const Hand hand : kHands) {
+    ContactSet& set = contact_set_[Index(hand)];
+    const int hand_link = model.points()[static_cast<size_t>(tip_point_[Index(hand)])].link;
+    const int forearm_link = hand_link == kWorld ? kWorld : model.joint(hand_link).parent;
+    int hand_segment = -1;
+    for (int s = 0; s < world_.num_segments(); ++s) {
+      if (world_.segment_link(s) == hand_link && set.limb[0] < 0) set.limb[0] = hand_segment = s;
+      if (world_.segment_link(s) == forearm_link && forearm_link != kWorld && set.limb[1] < 0) set.limb[1] = s;
+    }
+    for (const SegmentPair& pair : world_.pairs()) {
+      if (hand_segment < 0 || (pair.a != hand_segment && pair.b != hand_segment)) continue;
+      const int other = pair.a == hand_segment ? pair.b : pair.a;
+      if (world_.segment_link(other) != model.upper_body_link() || set.num_torso == kMaxContactSegments) continue;
+      set.torso[static_cast<size_t>(set.num_torso++)] = other;
+    }
+  }
+
   // Virtual segments, reserved now so that run time only toggles and moves them.
   const Primitive placeholder = Primitive::MakeCapsule({Vector3d::Zero(), Vector3d::UnitX() * 0.01, 0.01});
   const int num_robot_segments = world_.num_segments();
@@ -267,6 +289,8 @@ Controller::Controller(const RobotModel& model, const ControllerConfig& config)
     result_.p_W_hand[Index(hand)].setZero();
     result_.p_W_reference[Index(hand)].setZero();
     result_.p_W_target[Index(hand)].setZero();
+    result_.p_W_contact[Index(hand)].setZero();
+    result_.p_W_hand_surface[Index(hand)].setZero();
   }
   q_ = JointVector::Zero(n_);
   J_task_ = RowsJacobian<kTaskRows>::Zero(kTaskRows, n_);
@@ -355,6 +379,7 @@ const StepResult& Controller::Step(const Eigen::Ref<const Eigen::VectorXd>& q) {
   UpdateGazeCapsules();
   world_.UpdatePoses(kinematics_);
   world_.Evaluate(config_.d_safe, report_);
+  UpdateContactGoals();
 
   // The closest pair and the blend (Eq. 1, 3, 14).
   r.num_evaluated = report_.num_evaluated;
@@ -365,6 +390,13 @@ const StepResult& Controller::Step(const Eigen::Ref<const Eigen::VectorXd>& q) {
   r.f = BlendingCoefficient(r.d, config_.d_a, config_.d_b);
   r.zone = ZoneOf(r.d, config_.d_a, config_.d_b);
   r.force = VirtualForce(r.d, config_.d_a, config_.k);
+  if (r.contact[0] || r.contact[1]) {
+    // A contact pair blends over [d_s, rest] (it may come closer than d_a: the goal is there);
+    // f is the largest of every pair's own f(d_i), which for the others is Eq. 14's.
+    r.f = r.num_evaluated > 0 ? PairBlend(r.closest) : 0.0;
+    for (const SegmentDistance& pair : report_.near()) r.f = std::max(r.f, PairBlend(pair));
+    r.force = r.num_evaluated > 0 ? std::max(0.0, config_.k * (RestDistance(r.closest) - r.d)) : 0.0;
+  }
   num_yellow_ = 0;
   for (const SegmentDistance& pair : report_.near()) {
     if (pair.distance <= config_.d_a) yellow_[static_cast<size_t>(num_yellow_++)] = pair;
@@ -462,8 +494,19 @@ void Controller::BuildTasks() {
   for (const Hand hand : kHands) {
     const size_t h = Index(hand);
     const BodyPoint& tip = model_.points()[static_cast<size_t>(tip_point_[h])];
-    PointJacobian(model_, kinematics_, tip.link, r.p_W_hand[h], J_point_);
     const int row = 3 * static_cast<int>(h);
+    if (r.contact[h]) {
+      // The hand's surface point closest to the contact point reaches for it: with the tip the
+      // rigid forearm-hand rod would touch with its wrist end first and stop short.
+      PointJacobian(model_, kinematics_, tip.link, r.p_W_hand_surface[h], J_point_);
+      J_task_.middleRows<3>(row).noalias() = J_point_ * mask;
+      Vector3d feedback = config_.task_gain * (r.p_W_contact[h] - r.p_W_hand_surface[h]);
+      Saturate(feedback, config_.max_task_speed);
+      e_task_.segment<3>(row) = feedback / config_.task_gain;
+      rdot_task_.segment<3>(row) = feedback;
+      continue;
+    }
+    PointJacobian(model_, kinematics_, tip.link, r.p_W_hand[h], J_point_);
     J_task_.middleRows<3>(row).noalias() = J_point_ * mask;
     const Vector3d e = trajectory_[h].position() - r.p_W_hand[h];
     Vector3d feedback = config_.task_gain * e;
@@ -578,10 +621,11 @@ void Controller::CollisionAvoidance() {
   avoid_force_.resize(rows);
   for (int i = 0; i < rows; ++i) {
     const double d = avoid_distance_[i];
+    const SegmentDistance& pair = yellow_[static_cast<size_t>(i)];
     avoid_weight_[i] = config_.mode == AvoidanceMode::kPaper ? 1.0 : BlendingCoefficient(d, config_.d_a, config_.d_b);
-    // The separation speed F asks of q, plus what an approaching leg takes away (a receding
-    // one is not followed).
-    avoid_force_[i] = VirtualForce(d, config_.d_a, config_.k) + std::max(0.0, -avoid_drift_[i]);
+    // The separation speed F = k (rest - d) asks of q (rest = d_a but for a contact pair),
+    // plus what an approaching leg takes away (a receding one is not followed).
+    avoid_force_[i] = std::max(0.0, config_.k * (RestDistance(pair) - d)) + std::max(0.0, -avoid_drift_[i]);
   }
   // Eq. 2: J_y# F on the avoidance joints (3 shoulder + elbow per arm, paper Sec. IV-A).
   force_inverse_.Compute(J_f, avoidance_, avoid_weight_, config_.avoidance_damping);
@@ -599,6 +643,89 @@ void Controller::CollisionAvoidance() {
   JointVector correction(n_);
   avoid_inverse_.Apply(Jxi, correction);
   qdot_ca_ += tmp_ - correction;
+}
+
+double Controller::RestDistance(const SegmentDistance& pair) const {
+  for (const Hand hand : kHands) {
+    const size_t h = Index(hand);
+    if (!result_.contact[h]) continue;
+    const ContactSet& set = contact_set_[h];
+    for (const int limb : set.limb) {
+      if (limb < 0 || (pair.segment_a != limb && pair.segment_b != limb)) continue;
+      const int other = pair.segment_a == limb ? pair.segment_b : pair.segment_a;
+      for (int k = 0; k < set.num_torso; ++k) {
+        if (set.torso[static_cast<size_t>(k)] == other) return contact_rest_[h];
+      }
+    }
+  }
+  return config_.d_a;
+}
+
+double Controller::PairBlend(const SegmentDistance& pair) const {
+  const double rest = RestDistance(pair);
+  return rest < config_.d_a ? BlendingCoefficient(pair.distance, rest, config_.damper_stop)
+                            : BlendingCoefficient(pair.distance, config_.d_a, config_.d_b);
+}
+
+void Controller::UpdateContactGoals() {
+  // A goal within d_a of the torso cannot be reached by the tip under Eq. 1-3: F pushes the
+  // arm back out to d_a, and a goal inside the torso pins the hand where the blend balances
+  // the pull (about 19 mm away). Such a goal becomes a contact: C is the goal, or for a goal
+  // closer than d_b the closest point of the torso inflated by d_b (clear of its other
+  // primitives); the hand's surface reaches for C, and the hand's and forearm's pairs with the
+  // torso rest at C's clearance instead of d_a. The dampers still hold every pair beyond d_s.
+  StepResult& r = result_;
+  for (const Hand hand : kHands) {
+    const size_t h = Index(hand);
+    const ContactSet& set = contact_set_[h];
+    r.contact[h] = false;
+    if (!config_.contact_goals || !has_goal_[h] || !trajectory_[h].arrived() || set.limb[0] < 0) continue;
+    const Vector3d& T = goal_[h];
+    double clearance = kInf;
+    for (int k = 0; k < set.num_torso; ++k) {
+      for (const Primitive& p : world_.WorldPrimitives(set.torso[static_cast<size_t>(k)])) {
+        clearance = std::min(clearance, (T - ClosestPointsOnSegments(p.a, p.b, T, T).c1).norm() - p.radius);
+      }
+    }
+    if (!(clearance < config_.d_a)) continue;
+    Vector3d C = T;
+    if (clearance < config_.d_b) {
+      double best = kInf;
+      for (int k = 0; k < set.num_torso; ++k) {
+        for (const Primitive& p : world_.WorldPrimitives(set.torso[static_cast<size_t>(k)])) {
+          const Vector3d c = ClosestPointsOnSegments(p.a, p.b, T, T).c1;
+          const Vector3d out = (T - c).norm() > 1e-9 ? Vector3d((T - c).normalized()) : Vector3d::UnitX();
+          const Vector3d candidate = c + out * (p.radius + config_.d_b);
+          bool clear = true;
+          for (int m = 0; m < set.num_torso && clear; ++m) {
+            for (const Primitive& q : world_.WorldPrimitives(set.torso[static_cast<size_t>(m)])) {
+              const Vector3d cq = ClosestPointsOnSegments(q.a, q.b, candidate, candidate).c1;
+              clear = clear && (candidate - cq).norm() >= q.radius + config_.d_b - 1e-9;
+            }
+          }
+          if (clear && (candidate - T).norm() < best) {
+            best = (candidate - T).norm();
+            C = candidate;
+          }
+        }
+      }
+      if (!(best < kInf)) continue;  // no clear point (a degenerate torso): reach with the tip
+    }
+    // The hand's surface point closest to C.
+    double best = kInf;
+    for (const Primitive& p : world_.WorldPrimitives(set.limb[0])) {
+      const Vector3d axis = ClosestPointsOnSegments(p.a, p.b, C, C).c1;
+      const Vector3d to_C = C - axis;
+      const double gap = to_C.norm() - p.radius;
+      if (gap < best) {
+        best = gap;
+        r.p_W_hand_surface[h] = to_C.norm() > 1e-9 ? Vector3d(axis + to_C * (p.radius / to_C.norm())) : axis;
+      }
+    }
+    r.p_W_contact[h] = C;
+    contact_rest_[h] = std::max(config_.d_b, clearance);
+    r.contact[h] = true;
+  }
 }
 
 void Controller::Filter() {

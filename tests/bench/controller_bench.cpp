@@ -104,6 +104,9 @@ BENCHMARK_CAPTURE(BM_Step, through_body_paper, "trajectory_through_body", contro
 BENCHMARK_CAPTURE(BM_Step, through_body_multi, "trajectory_through_body", control::AvoidanceMode::kMultiPair);
 BENCHMARK_CAPTURE(BM_Step, extreme_paper, "extreme_posture", control::AvoidanceMode::kPaper);
 BENCHMARK_CAPTURE(BM_Step, extreme_multi, "extreme_posture", control::AvoidanceMode::kMultiPair);
+// A goal inside the body: the contact goal's search for the closest clear point runs each Step.
+BENCHMARK_CAPTURE(BM_Step, inside_body_paper, "target_inside_body", control::AvoidanceMode::kPaper);
+BENCHMARK_CAPTURE(BM_Step, inside_body_multi, "target_inside_body", control::AvoidanceMode::kMultiPair);
 
 // Peak joint acceleration and jerk within +-50 ms of each closest-pair switch.
 void PrintSmoothness() {

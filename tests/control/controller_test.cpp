@@ -159,6 +159,82 @@ TEST(Controller, ReachesAReachableTargetAndNeverMovesTheHeel) {
     q += 0.005 * r.qdot;
   }
   EXPECT_LT(controller.result().error_m[0], 0.01) << "the right hand should reach a target in front of it";
+  EXPECT_FALSE(controller.result().contact[0]) << "a goal 0.3 m in front of the body is reached with the tip";
+}
+
+// The smallest clearance of p from the torso segments (body, chest) in the controller's world.
+double TorsoClearance(const Controller& controller, const Vector3d& p) {
+  double clearance = std::numeric_limits<double>::infinity();
+  for (const char* name : {"body", "chest"}) {
+    for (const Primitive& prim : controller.world().WorldPrimitives(controller.world().FindSegment(name))) {
+      clearance = std::min(clearance, (p - ClosestPointsOnSegments(prim.a, prim.b, p, p).c1).norm() - prim.radius);
+    }
+  }
+  return clearance;
+}
+
+// Runs the right hand to `goal` for 5 s and returns the final gap between the hand's surface
+// and the contact point (or, without contact goals, the closest point of the hand to `goal`).
+double RunToContact(const ControllerConfig& config, const Vector3d& goal, double* min_d, bool* contact) {
+  const RobotModel& model = Humanoid();
+  Controller controller(model, config);
+  controller.SetTarget(Hand::kRight, goal);
+  VectorXd q = model.rest_configuration();
+  *min_d = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 1000; ++i) {
+    const StepResult& r = controller.Step(q);
+    *min_d = std::min(*min_d, r.d);
+    q += config.dt * r.qdot;
+  }
+  const StepResult& r = controller.Step(q);
+  *contact = r.contact[0];
+  const Vector3d C = r.contact[0] ? r.p_W_contact[0] : goal;
+  const Primitive hand = controller.world().WorldPrimitives(controller.world().FindSegment("r_hand"))[0];
+  const double gap = (C - ClosestPointsOnSegments(hand.a, hand.b, C, C).c1).norm() - hand.radius;
+  if (r.contact[0]) {
+    EXPECT_NEAR(TorsoClearance(controller, C), std::max(config.d_b, TorsoClearance(controller, goal)), 1e-9)
+        << "the contact point is the goal, or for a goal inside the torso the closest point d_b out";
+    EXPECT_LT((r.p_W_hand_surface[0] - C).norm(), gap + 1e-9 + 1e-3);
+  }
+  return std::max(0.0, gap);
+}
+
+TEST(Controller, AGoalInsideTheTorsoBecomesAContactAtTheClosestClearPoint) {
+  const ControllerConfig config = ControllerConfig::FromModel(Humanoid());
+  double min_d = 0.0;
+  bool contact = false;
+  const Vector3d inside(0.03, -0.04, 0.72);  // in the abdomen
+  const double gap = RunToContact(config, inside, &min_d, &contact);
+  EXPECT_TRUE(contact);
+  EXPECT_LT(gap, 0.005) << "the hand's surface should rest on the contact point";
+  EXPECT_GT(min_d, config.damper_stop - 1e-9) << "the dampers hold every pair beyond d_s";
+
+  ControllerConfig paper = config;
+  paper.contact_goals = false;  // the paper's law: F pushes back out to d_a
+  bool paper_contact = true;
+  double paper_min_d = 0.0;
+  RunToContact(paper, inside, &paper_min_d, &paper_contact);
+  EXPECT_FALSE(paper_contact);
+  EXPECT_GT(paper_min_d, 0.0);
+}
+
+TEST(Controller, AGoalInTheYellowZoneOfTheTorsoIsReachedWithTheHandSurface) {
+  ControllerConfig config = ControllerConfig::FromModel(Humanoid());
+  // A rigid trunk, so that the goal stays 2 cm from it (a mobile one would step back from it).
+  config.torso_translation_mobility = 0.0;
+  config.torso_rotation_mobility = 0.0;
+  const Vector3d near(0.125, -0.04, 0.72);  // about 2 cm in front of the abdomen
+  double min_d = 0.0, paper_min_d = 0.0;
+  bool contact = false, paper_contact = true;
+  const double gap = RunToContact(config, near, &min_d, &contact);
+  ControllerConfig paper = config;
+  paper.contact_goals = false;
+  const double paper_gap = RunToContact(paper, near, &paper_min_d, &paper_contact);
+  EXPECT_TRUE(contact);
+  EXPECT_FALSE(paper_contact);
+  EXPECT_LT(gap, 0.005) << "the hand should touch the goal with its surface";
+  EXPECT_GT(paper_gap, gap + 0.005) << "with the paper's F = k (d_a - d) the hand stays out near d_a";
+  EXPECT_GT(min_d, config.damper_stop - 1e-9);
 }
 
 TEST(Controller, RejectsNonFiniteTargetsAndClampsAbsurdOnes) {
@@ -317,7 +393,7 @@ TEST(ControllerAllocation, StepAndRunTimeSettersAllocateNothing) {
     controller.AttachObject(Hand::kRight, object);
     controller.SetTarget(Hand::kRight, Vector3d(0.25, 0.10, 0.80));  // across the body
     controller.SetTarget(Hand::kLeft, Vector3d(0.25, -0.10, 0.85));  // the arms must cross
-    int near_ticks = 0;
+    int near_ticks = 0, contact_ticks = 0;
     for (int i = 0; i < 600; ++i) {
       if (i == 300) {
         controller.SetTarget(Hand::kRight, Vector3d(0.02, -0.03, 0.72));  // inside the body
@@ -328,12 +404,14 @@ TEST(ControllerAllocation, StepAndRunTimeSettersAllocateNothing) {
       }
       const StepResult& r = controller.Step(q);
       near_ticks += r.yellow_pairs.empty() ? 0 : 1;
+      contact_ticks += r.contact[0] ? 1 : 0;
       q_next.noalias() = q + 0.005 * r.qdot;
       q.swap(q_next);
     }
     Eigen::internal::set_is_malloc_allowed(true);
     EXPECT_EQ(g_allocations.load() - before, 0) << "Step() allocated in mode " << AvoidanceModeName(mode);
     EXPECT_GT(near_ticks, 0) << "the run must exercise collision avoidance, not only the green zone";
+    EXPECT_GT(contact_ticks, 0) << "the goal inside the body must exercise the contact goal";
   }
 }
 

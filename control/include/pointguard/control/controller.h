@@ -88,6 +88,11 @@ struct ControllerConfig {
   double damper_stop = 0.004;        // m, d_s: the distance the damper never lets a pair cross
   double joint_limit_rate = 0.5;     // fraction of the distance to a limit allowed per tick
 
+  // Contact goals (the project's addition; README "controller"): a goal closer than d_a to the
+  // torso, or inside it, is reached with the hand's surface instead of its tip, and the hand's
+  // and forearm's pairs with the torso are held at the goal's clearance instead of d_a.
+  bool contact_goals = true;
+
   // Virtual segments (paper experiments 7 and 8).
   double gaze_margin = 0.10;         // m, the gaze capsule ends this short of its target
   double gaze_radius = 0.03;         // m, radius of the gaze capsule
@@ -147,6 +152,12 @@ struct StepResult {
   std::array<Eigen::Vector3d, kNumHands> p_W_target;     // m, goals
   std::array<double, kNumHands> error_m{};               // |hand tip - goal|
   std::array<bool, kNumHands> gaze_capsule_on{};
+  // A contact goal is active: the hand's surface point p_W_hand_surface reaches for
+  // p_W_contact, the goal itself or, for a goal inside the torso, the closest point with d_b of
+  // clearance (the hand tip's error_m then stays what it is).
+  std::array<bool, kNumHands> contact{};
+  std::array<Eigen::Vector3d, kNumHands> p_W_contact;       // m
+  std::array<Eigen::Vector3d, kNumHands> p_W_hand_surface;  // m
   Eigen::Vector3d p_W_gaze = Eigen::Vector3d::Zero();    // m, the point the camera aims at
   double gaze_error_rad = 0.0;
 
@@ -213,6 +224,11 @@ class Controller {
   void CollisionAvoidance();
   void FillAvoidRows();
   void Filter();
+  void UpdateContactGoals();
+  // The rest distance of a pair: the goal's clearance for a contact pair, d_a for any other.
+  double RestDistance(const SegmentDistance& pair) const;
+  // f(d_i) of a pair: the paper's zones, or [d_s, rest] for a contact pair.
+  double PairBlend(const SegmentDistance& pair) const;
 
   const RobotModel& model_;
   ControllerConfig config_;
@@ -237,6 +253,17 @@ class Controller {
   std::array<bool, kNumHands> has_goal_{};
   std::array<bool, kNumHands> goal_pending_{};
   std::array<bool, kNumHands> started_{};
+
+  // Contact goals: per hand, its own segments (hand, forearm) and the torso segments it is
+  // paired with (those on the upper-body link), found at construction.
+  static constexpr int kMaxContactSegments = 8;
+  struct ContactSet {
+    std::array<int, 2> limb{-1, -1};
+    std::array<int, kMaxContactSegments> torso{};
+    int num_torso = 0;
+  };
+  std::array<ContactSet, kNumHands> contact_set_;
+  std::array<double, kNumHands> contact_rest_{};  // m, the clearance the contact pairs rest at
   std::array<Eigen::Vector3d, kNumHands> p_B_hold_;  // m, where a hand without a goal stays, in B
   Eigen::Vector3d gaze_point_ = Eigen::Vector3d::Zero();
   bool has_gaze_point_ = false;
