@@ -34,13 +34,19 @@ void ExpectSafe(const ScenarioMetrics& m, const std::string& name) {
   EXPECT_EQ(m.invalid_steps, 0) << name;
 }
 
-// The point outside the body (and chest) closest to T that keeps d_b of clearance: the
-// projection of T onto the body's surface inflated by d_b.
+// The point outside the body (and chest) closest to T that keeps d_b of clearance: T itself
+// when it has that clearance (the trunk may have moved away from it), else the projection of T
+// onto the body's surface inflated by d_b.
 Vector3d ClosestClearPoint(const control::CollisionWorld& world, const Vector3d& T, double clearance) {
   std::vector<control::Primitive> body;
   for (const char* name : {"body", "chest"}) {
     for (const control::Primitive& p : world.WorldPrimitives(world.FindSegment(name))) body.push_back(p);
   }
+  bool T_clear = true;
+  for (const control::Primitive& p : body) {
+    T_clear = T_clear && (T - control::ClosestPointsOnSegments(p.a, p.b, T, T).c1).norm() >= p.radius + clearance;
+  }
+  if (T_clear) return T;
   Vector3d best = T;
   double best_distance = std::numeric_limits<double>::infinity();
   for (const control::Primitive& p : body) {
@@ -87,19 +93,10 @@ TEST(Scenario, CatalogListsTheEightExperimentsAndRejectsUnknownNames) {
   }
 }
 
-// KNOWN GAP (issue 3, criterion 1): the hand's surface stops 1.86 cm from P*, not within 1 cm.
-// Measured at the final posture: the blend settles where f F balances the task pull in the
-// normal direction, k (d_a - d_b) f^2 = (1 - f) v (v ~ 0.5 m/s gives d ~ 1.9 cm), and the
-// minimum-norm J_y# F is nearly parallel in joint space to the task motion (the CA moves the tip
-// by -0.46 times what the WBM asks, tangential part included) while the CA-nullspace reaching
-// adds about 2 mm/s; the torso meanwhile drifts to its translation limits (nothing opposes it:
-// it moves the hand and the body together). That drift is the paper's body compensation and puts
-// T on top of the abdomen, where the tilted forearm-hand rod touches with its wrist end first: a
-// search for the tip-optimal posture with clearance, from that trunk pose, leaves the hand 24 mm
-// from P*, so better reaching (task priority, the paper's J_ca#|row y) widens the gap. README
-// "scenarios" lists what was tried. Disabled, not loosened, until the controller meets it; run
-// with --gtest_also_run_disabled_tests.
-TEST(Scenario, DISABLED_TargetInsideBodyStopsAtTheClosestPointOutside) {
+// Issue 3, criterion 1. The goal is inside the body, so the controller makes it a contact goal
+// (README "controller"): the hand's surface reaches for P*, which with the paper's F = k (d_a - d)
+// alone it stopped 18.6 mm short of (the blend balances the pull about 19 mm out).
+TEST(Scenario, TargetInsideBodyStopsAtTheClosestPointOutside) {
   ScenarioRun run(Humanoid(), MakeScenario("target_inside_body", Humanoid()), DefaultConfig());
   run.RunToEnd();
   ExpectSafe(run.metrics(), "target_inside_body");
@@ -107,10 +104,22 @@ TEST(Scenario, DISABLED_TargetInsideBodyStopsAtTheClosestPointOutside) {
   EXPECT_LT(HandGap(run.controller().world(), P), 0.01) << "the hand should stop at " << P.transpose();
 }
 
-// The same criterion for right-hand targets on a grid through the abdomen and chest: it fails
-// at every one of them (gaps 18-159 mm when measured), so the gap is not this scenario's
-// target but the arm (forearm and hand are one rigid 0.34 m rod: 5 joints per arm, as the
-// paper's ASIMO) and the reactive controller's local minima. Prints the gap of each target.
+// The difference contact goals make: with the paper's F = k (d_a - d) alone, the same run stops
+// short of P* (18.6 mm when measured).
+TEST(Scenario, TargetInsideBodyWithThePapersForceAloneStopsShort) {
+  control::ControllerConfig config = DefaultConfig();
+  config.contact_goals = false;
+  ScenarioRun run(Humanoid(), MakeScenario("target_inside_body", Humanoid()), config);
+  run.RunToEnd();
+  ExpectSafe(run.metrics(), "target_inside_body");
+  const Vector3d P = ClosestClearPoint(run.controller().world(), run.controller().target(Hand::kRight), config.d_b);
+  EXPECT_GT(HandGap(run.controller().world(), P), 0.01);
+}
+
+// The same criterion for right-hand targets on a grid through the abdomen and chest. Not met
+// everywhere (9 of 29 under 1 cm when measured, median gap 15 mm; 1 of 29 without contact
+// goals, median 51 mm): from the hanging arm the reactive controller meets local minima, most
+// with the forearm against the chest or the target left of the body's centre. Prints each gap.
 TEST(Scenario, DISABLED_TargetInsideBodyStopsAtTheClosestPointOutsideAcrossTheTorso) {
   const control::ControllerConfig config = DefaultConfig();
   int targets = 0;
