@@ -391,10 +391,13 @@ const StepResult& Controller::Step(const Eigen::Ref<const Eigen::VectorXd>& q) {
   r.zone = ZoneOf(r.d, config_.d_a, config_.d_b);
   r.force = VirtualForce(r.d, config_.d_a, config_.k);
   if (r.contact[0] || r.contact[1]) {
-    // A contact pair blends over [d_s, rest] (it may come closer than d_a: the goal is there);
-    // f is the largest of every pair's own f(d_i), which for the others is Eq. 14's.
+    // A contact pair blends over [d_s, rest] (it may come closer than d_a: the goal is there).
+    // Paper mode: the closest pair's f; multi-pair: the largest of every pair's own f(d_i),
+    // which for the others is Eq. 14's.
     r.f = r.num_evaluated > 0 ? PairBlend(r.closest) : 0.0;
-    for (const SegmentDistance& pair : report_.near()) r.f = std::max(r.f, PairBlend(pair));
+    if (config_.mode == AvoidanceMode::kMultiPair) {
+      for (const SegmentDistance& pair : report_.near()) r.f = std::max(r.f, PairBlend(pair));
+    }
     r.force = r.num_evaluated > 0 ? std::max(0.0, config_.k * (RestDistance(r.closest) - r.d)) : 0.0;
   }
   num_yellow_ = 0;
@@ -674,12 +677,23 @@ void Controller::UpdateContactGoals() {
   // closer than d_b the closest point of the torso inflated by d_b (clear of its other
   // primitives); the hand's surface reaches for C, and the hand's and forearm's pairs with the
   // torso rest at C's clearance instead of d_a. The dampers still hold every pair beyond d_s.
+  // It engages when the reference has come within grasp_radius of the goal (the line to the
+  // goal is followed first; a goal re-set every tick, as the closed loop does, restarts the line
+  // from the hand, so arrival alone would never come) and stays on, with 5 mm of hysteresis
+  // against toggling as the trunk moves, until the goal leaves the torso's yellow zone.
+  constexpr double kHysteresis = 0.005;  // m
   StepResult& r = result_;
+  const Vector3d forward_W = kinematics_.X_WL(model_.upper_body_link()).linear().col(0);
   for (const Hand hand : kHands) {
     const size_t h = Index(hand);
     const ContactSet& set = contact_set_[h];
+    const bool was_contact = r.contact[h];
     r.contact[h] = false;
-    if (!config_.contact_goals || !has_goal_[h] || !trajectory_[h].arrived() || set.limb[0] < 0) continue;
+    r.p_W_contact[h].setZero();
+    r.p_W_hand_surface[h].setZero();
+    if (!config_.contact_goals || !has_goal_[h] || set.limb[0] < 0) continue;
+    const bool near_goal = (trajectory_[h].position() - goal_[h]).norm() <= config_.grasp_radius;
+    if (!was_contact && !near_goal) continue;
     const Vector3d& T = goal_[h];
     double clearance = kInf;
     for (int k = 0; k < set.num_torso; ++k) {
@@ -687,20 +701,29 @@ void Controller::UpdateContactGoals() {
         clearance = std::min(clearance, (T - ClosestPointsOnSegments(p.a, p.b, T, T).c1).norm() - p.radius);
       }
     }
-    if (!(clearance < config_.d_a)) continue;
+    if (!(clearance < config_.d_a + (was_contact ? kHysteresis : 0.0))) continue;
     Vector3d C = T;
     if (clearance < config_.d_b) {
       double best = kInf;
       for (int k = 0; k < set.num_torso; ++k) {
         for (const Primitive& p : world_.WorldPrimitives(set.torso[static_cast<size_t>(k)])) {
           const Vector3d c = ClosestPointsOnSegments(p.a, p.b, T, T).c1;
-          const Vector3d out = (T - c).norm() > 1e-9 ? Vector3d((T - c).normalized()) : Vector3d::UnitX();
-          const Vector3d candidate = c + out * (p.radius + config_.d_b);
-          bool clear = true;
-          for (int m = 0; m < set.num_torso && clear; ++m) {
-            for (const Primitive& q : world_.WorldPrimitives(set.torso[static_cast<size_t>(m)])) {
-              const Vector3d cq = ClosestPointsOnSegments(q.a, q.b, candidate, candidate).c1;
-              clear = clear && (candidate - cq).norm() >= q.radius + config_.d_b - 1e-9;
+          const Vector3d out = (T - c).norm() > 1e-9 ? Vector3d((T - c).normalized()) : forward_W;
+          Vector3d candidate = c + out * (p.radius + config_.d_b);
+          // In a crease between primitives the projection onto one lands inside another: push
+          // it out of each in turn (a few passes converge on the union's inflated surface).
+          bool clear = false;
+          for (int pass = 0; pass < 4 && !clear; ++pass) {
+            clear = true;
+            for (int m = 0; m < set.num_torso; ++m) {
+              for (const Primitive& q : world_.WorldPrimitives(set.torso[static_cast<size_t>(m)])) {
+                const Vector3d cq = ClosestPointsOnSegments(q.a, q.b, candidate, candidate).c1;
+                const double reach = q.radius + config_.d_b;
+                if ((candidate - cq).norm() >= reach - 1e-9) continue;
+                clear = false;
+                const Vector3d away = (candidate - cq).norm() > 1e-9 ? Vector3d((candidate - cq).normalized()) : out;
+                candidate = cq + away * reach;
+              }
             }
           }
           if (clear && (candidate - T).norm() < best) {

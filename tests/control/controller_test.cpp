@@ -175,13 +175,16 @@ double TorsoClearance(const Controller& controller, const Vector3d& p) {
 
 // Runs the right hand to `goal` for 5 s and returns the final gap between the hand's surface
 // and the contact point (or, without contact goals, the closest point of the hand to `goal`).
-double RunToContact(const ControllerConfig& config, const Vector3d& goal, double* min_d, bool* contact) {
+// With retarget, the goal is set again every tick, as the closed loop does with its predictions.
+double RunToContact(const ControllerConfig& config, const Vector3d& goal, double* min_d, bool* contact,
+                    bool retarget = false) {
   const RobotModel& model = Humanoid();
   Controller controller(model, config);
   controller.SetTarget(Hand::kRight, goal);
   VectorXd q = model.rest_configuration();
   *min_d = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 1000; ++i) {
+    if (retarget) controller.SetTarget(Hand::kRight, goal);
     const StepResult& r = controller.Step(q);
     *min_d = std::min(*min_d, r.d);
     q += config.dt * r.qdot;
@@ -208,6 +211,23 @@ TEST(Controller, AGoalInsideTheTorsoBecomesAContactAtTheClosestClearPoint) {
   EXPECT_TRUE(contact);
   EXPECT_LT(gap, 0.005) << "the hand's surface should rest on the contact point";
   EXPECT_GT(min_d, config.damper_stop - 1e-9) << "the dampers hold every pair beyond d_s";
+
+  // A goal re-set every tick restarts the line from the hand each time: it must engage all the same.
+  bool retarget_contact = false;
+  double retarget_min_d = 0.0;
+  EXPECT_LT(RunToContact(config, inside, &retarget_min_d, &retarget_contact, true), 0.01);
+  EXPECT_TRUE(retarget_contact);
+  EXPECT_GT(retarget_min_d, config.damper_stop - 1e-9);
+
+  ControllerConfig paper_mode = config;
+  paper_mode.mode = AvoidanceMode::kPaper;
+  bool paper_mode_contact = false;
+  double paper_mode_min_d = 0.0;
+  // Paper mode engages it too, but its single row ends on the forearm's pair with the body,
+  // and the hand settles farther (19 mm when measured): safe, not within 1 cm.
+  RunToContact(paper_mode, inside, &paper_mode_min_d, &paper_mode_contact);
+  EXPECT_TRUE(paper_mode_contact);
+  EXPECT_GT(paper_mode_min_d, config.damper_stop - 1e-9);
 
   ControllerConfig paper = config;
   paper.contact_goals = false;  // the paper's law: F pushes back out to d_a

@@ -154,7 +154,7 @@ struct StepResult {
   std::array<bool, kNumHands> gaze_capsule_on{};
   // A contact goal is active: the hand's surface point p_W_hand_surface reaches for
   // p_W_contact, the goal itself or, for a goal inside the torso, the closest point with d_b of
-  // clearance (the hand tip's error_m then stays what it is).
+  // clearance (the hand tip's error_m then stays what it is). Both are zero while it is not.
   std::array<bool, kNumHands> contact{};
   std::array<Eigen::Vector3d, kNumHands> p_W_contact;       // m
   std::array<Eigen::Vector3d, kNumHands> p_W_hand_surface;  // m
