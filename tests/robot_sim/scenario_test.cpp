@@ -100,7 +100,9 @@ TEST(Scenario, TargetInsideBodyStopsAtTheClosestPointOutside) {
   ScenarioRun run(Humanoid(), MakeScenario("target_inside_body", Humanoid()), DefaultConfig());
   run.RunToEnd();
   ExpectSafe(run.metrics(), "target_inside_body");
-  const Vector3d P = ClosestClearPoint(run.controller().world(), run.controller().target(Hand::kRight), DefaultConfig().d_b);
+  const Vector3d T = run.controller().target(Hand::kRight);
+  const Vector3d P = ClosestClearPoint(run.controller().world(), T, DefaultConfig().d_b);
+  EXPECT_GT((P - T).norm(), 1e-3) << "the target should still be within d_b of the body (the trunk did not step away)";
   EXPECT_LT(HandGap(run.controller().world(), P), 0.01) << "the hand should stop at " << P.transpose();
 }
 
@@ -117,7 +119,7 @@ TEST(Scenario, TargetInsideBodyWithThePapersForceAloneStopsShort) {
 }
 
 // The same criterion for right-hand targets on a grid through the abdomen and chest. Not met
-// everywhere (9 of 29 under 1 cm when measured, median gap 15 mm; 1 of 29 without contact
+// everywhere (9 of 29 under 1 cm when measured, median gap 15.5 mm; 1 of 29 without contact
 // goals, median 51 mm): from the hanging arm the reactive controller meets local minima, most
 // with the forearm against the chest or the target left of the body's centre. Prints each gap.
 TEST(Scenario, DISABLED_TargetInsideBodyStopsAtTheClosestPointOutsideAcrossTheTorso) {
