@@ -73,6 +73,9 @@ std::pair<Vector3d, Vector3d> Perpendiculars(const Vector3d& a) {
   return {b1, b2};
 }
 
+// The point of primitive p's axis (its centre for a sphere) closest to x.
+Vector3d ClosestOnAxis(const Primitive& p, const Vector3d& x) { return ClosestPointsOnSegments(p.a, p.b, x, x).c1; }
+
 // Clamps p to the ball of `radius` about `centre`; true when it had to.
 bool ClampToBall(const Vector3d& centre, double radius, Vector3d& p) {
   const Vector3d offset = p - centre;
@@ -398,7 +401,7 @@ const StepResult& Controller::Step(const Eigen::Ref<const Eigen::VectorXd>& q) {
     if (config_.mode == AvoidanceMode::kMultiPair) {
       for (const SegmentDistance& pair : report_.near()) r.f = std::max(r.f, PairBlend(pair));
     }
-    r.force = r.num_evaluated > 0 ? std::max(0.0, config_.k * (RestDistance(r.closest) - r.d)) : 0.0;
+    r.force = VirtualForce(r.d, RestDistance(r.closest), config_.k);
   }
   num_yellow_ = 0;
   for (const SegmentDistance& pair : report_.near()) {
@@ -628,7 +631,7 @@ void Controller::CollisionAvoidance() {
     avoid_weight_[i] = config_.mode == AvoidanceMode::kPaper ? 1.0 : BlendingCoefficient(d, config_.d_a, config_.d_b);
     // The separation speed F = k (rest - d) asks of q (rest = d_a but for a contact pair),
     // plus what an approaching leg takes away (a receding one is not followed).
-    avoid_force_[i] = std::max(0.0, config_.k * (RestDistance(pair) - d)) + std::max(0.0, -avoid_drift_[i]);
+    avoid_force_[i] = VirtualForce(d, RestDistance(pair), config_.k) + std::max(0.0, -avoid_drift_[i]);
   }
   // Eq. 2: J_y# F on the avoidance joints (3 shoulder + elbow per arm, paper Sec. IV-A).
   force_inverse_.Compute(J_f, avoidance_, avoid_weight_, config_.avoidance_damping);
@@ -698,7 +701,7 @@ void Controller::UpdateContactGoals() {
     double clearance = kInf;
     for (int k = 0; k < set.num_torso; ++k) {
       for (const Primitive& p : world_.WorldPrimitives(set.torso[static_cast<size_t>(k)])) {
-        clearance = std::min(clearance, (T - ClosestPointsOnSegments(p.a, p.b, T, T).c1).norm() - p.radius);
+        clearance = std::min(clearance, (T - ClosestOnAxis(p, T)).norm() - p.radius);
       }
     }
     if (!(clearance < config_.d_a + (was_contact ? kHysteresis : 0.0))) continue;
@@ -707,7 +710,7 @@ void Controller::UpdateContactGoals() {
       double best = kInf;
       for (int k = 0; k < set.num_torso; ++k) {
         for (const Primitive& p : world_.WorldPrimitives(set.torso[static_cast<size_t>(k)])) {
-          const Vector3d c = ClosestPointsOnSegments(p.a, p.b, T, T).c1;
+          const Vector3d c = ClosestOnAxis(p, T);
           const Vector3d out = (T - c).norm() > 1e-9 ? Vector3d((T - c).normalized()) : forward_W;
           Vector3d candidate = c + out * (p.radius + config_.d_b);
           // In a crease between primitives the projection onto one lands inside another: push
@@ -717,7 +720,7 @@ void Controller::UpdateContactGoals() {
             clear = true;
             for (int m = 0; m < set.num_torso; ++m) {
               for (const Primitive& q : world_.WorldPrimitives(set.torso[static_cast<size_t>(m)])) {
-                const Vector3d cq = ClosestPointsOnSegments(q.a, q.b, candidate, candidate).c1;
+                const Vector3d cq = ClosestOnAxis(q, candidate);
                 const double reach = q.radius + config_.d_b;
                 if ((candidate - cq).norm() >= reach - 1e-9) continue;
                 clear = false;
@@ -737,7 +740,7 @@ void Controller::UpdateContactGoals() {
     // The hand's surface point closest to C.
     double best = kInf;
     for (const Primitive& p : world_.WorldPrimitives(set.limb[0])) {
-      const Vector3d axis = ClosestPointsOnSegments(p.a, p.b, C, C).c1;
+      const Vector3d axis = ClosestOnAxis(p, C);
       const Vector3d to_C = C - axis;
       const double gap = to_C.norm() - p.radius;
       if (gap < best) {
