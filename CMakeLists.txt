@@ -1,4 +1,9 @@
 cmake_minimum_required(VERSION 3.25)
+# Line tables only in the default build: backtraces and profilers keep file:line, and the build
+# skips the full debug information that made it twice as slow. -DCMAKE_CXX_FLAGS_RELWITHDEBINFO=...
+# or CMAKE_BUILD_TYPE=Debug bring full -g back.
+set(CMAKE_C_FLAGS_RELWITHDEBINFO_INIT "-O2 -g1 -DNDEBUG")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO_INIT "-O2 -g1 -DNDEBUG")
 project(pointguard VERSION 0.1.0 LANGUAGES C CXX)
 
 # Collision-avoiding whole-body pointing for humanoids, after Sugiura et al. (ASIMO).
@@ -6,7 +11,8 @@ project(pointguard VERSION 0.1.0 LANGUAGES C CXX)
 #   control <- robot_sim <- app;  calibration <- datasets <- perception <- app.
 
 option(POINTGUARD_WERROR "Treat compiler warnings as errors" OFF)
-option(POINTGUARD_BUILD_TESTS "Build the tests and benchmarks" ON)
+option(POINTGUARD_BUILD_TESTS "Build the tests" ON)
+option(POINTGUARD_BUILD_BENCHMARKS "Build the Google Benchmark binaries (make bench turns it on)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

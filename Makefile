@@ -20,7 +20,10 @@ build: configure
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 900
 
-bench: build
+# Benchmarks are built only here: `make test` does not compile them.
+bench: deps
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DPOINTGUARD_WERROR=ON -DPOINTGUARD_BUILD_BENCHMARKS=ON $(CMAKE_FLAGS) >/dev/null
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
 	@bash tools/run-benchmarks.sh $(BUILD_DIR)/bin/bench
 
 demo: build

@@ -1,6 +1,5 @@
 # Test suites mirror the source tree: tests/<folder>/ tests <folder>/.
 find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
 find_package(fcl QUIET)  # differential tests and benchmarks against FCL
 include(GoogleTest)
 
@@ -58,7 +57,12 @@ function(pointguard_add_cli_test name)
   endif()
 endfunction()
 
-foreach(folder control calibration datasets perception robot_sim app regression bench)
+set(POINTGUARD_TEST_FOLDERS control calibration datasets perception robot_sim app regression)
+if(POINTGUARD_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  list(APPEND POINTGUARD_TEST_FOLDERS bench)
+endif()
+foreach(folder ${POINTGUARD_TEST_FOLDERS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
     add_subdirectory(${folder})
   endif()
