@@ -2,8 +2,12 @@ cmake_minimum_required(VERSION 3.25)
 # Line tables only in the default build: backtraces and profilers keep file:line, and the build
 # skips the full debug information that made it twice as slow. -DCMAKE_CXX_FLAGS_RELWITHDEBINFO=...
 # or CMAKE_BUILD_TYPE=Debug bring full -g back.
-set(CMAKE_C_FLAGS_RELWITHDEBINFO_INIT "-O2 -g1 -DNDEBUG")
-set(CMAKE_CXX_FLAGS_RELWITHDEBINFO_INIT "-O2 -g1 -DNDEBUG")
+# (CMake appends its own "-O2 -g" to an _INIT value, so the cache entry itself is seeded.)
+foreach(lang C CXX)
+  if(NOT DEFINED CMAKE_${lang}_FLAGS_RELWITHDEBINFO)
+    set(CMAKE_${lang}_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG" CACHE STRING "Flags of the default build: line tables only")
+  endif()
+endforeach()
 project(pointguard VERSION 0.1.0 LANGUAGES C CXX)
 
 # Collision-avoiding whole-body pointing for humanoids, after Sugiura et al. (ASIMO).
