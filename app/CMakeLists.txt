@@ -8,7 +8,7 @@ target_include_directories(pointguard_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(pointguard_app
   PUBLIC CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE pointguard::warnings PkgConfig::libdeflate)  # libdeflate: the plots' PNG encoder
-foreach(lib control calibration datasets perception robot_sim)
+foreach(lib control calibration datasets perception robot_sim robot_model)
   if(TARGET pointguard::${lib})
     target_link_libraries(pointguard_app PUBLIC pointguard::${lib})
   endif()
