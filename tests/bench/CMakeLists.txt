@@ -9,3 +9,8 @@ foreach(source ${POINTGUARD_BENCHES})
     target_compile_definitions(bench_${name} PRIVATE POINTGUARD_HAVE_FCL=1)
   endif()
 endforeach()
+
+# TALOS FK + hand Jacobians against Orocos KDL (a KDL tree built from the same URDF by urdfdom).
+find_package(orocos_kdl REQUIRED)
+target_link_libraries(bench_urdf_kinematics PRIVATE ${orocos_kdl_LIBRARIES})
+target_include_directories(bench_urdf_kinematics PRIVATE ${orocos_kdl_INCLUDE_DIRS})

@@ -213,7 +213,7 @@ double UnionVolume(std::span<const Primitive> primitives) {
     lo = lo.cwiseMin(p.a.cwiseMin(p.b) - Vector3d::Constant(p.radius));
     hi = hi.cwiseMax(p.a.cwiseMax(p.b) + Vector3d::Constant(p.radius));
   }
-  const double h = (hi - lo).maxCoeff() / 120.0;
+  const double h = (hi - lo).maxCoeff() / 64.0;
   const Eigen::Vector3i n = ((hi - lo) / h).array().ceil().cast<int>().max(1);
   long inside = 0;
   for (int i = 0; i < n.x(); ++i) {
@@ -278,27 +278,42 @@ Fit FitPoints(std::span<const Vector3d> all_points) {
 Fit FitMesh(std::span<const Vector3d> vertices, std::span<const std::array<int, 3>> triangles, double hull_volume,
             const FitOptions& options) {
   Fit best = FitPoints(vertices);
-  if (triangles.empty() || hull_volume <= 0.0 || best.volume < options.split_ratio * hull_volume) return best;
-  const Primitive& single = best.primitives[0];
-  if (single.kind == Primitive::Kind::kSphere) return best;
-  const Vector3d u = (single.b - single.a).normalized();
-  double tmin = std::numeric_limits<double>::infinity(), tmax = -tmin;
-  for (const Vector3d& v : vertices) {
-    tmin = std::min(tmin, v.dot(u));
-    tmax = std::max(tmax, v.dot(u));
+  if (triangles.empty() || hull_volume <= 0.0 || best.volume < options.split_ratio * hull_volume ||
+      best.volume - hull_volume < options.min_split_excess) {
+    return best;
   }
-  for (int pieces = 2; pieces <= options.max_pieces; ++pieces) {
-    Fit split;
-    for (int k = 0; k < pieces; ++k) {
-      const double t0 = tmin + (tmax - tmin) * k / pieces;
-      const double t1 = k + 1 == pieces ? tmax : tmin + (tmax - tmin) * (k + 1) / pieces;
-      const std::vector<Vector3d> slab = SlabPoints(vertices, triangles, u, t0, t1);
-      if (slab.empty()) continue;
-      const Fit piece = FitPoints(slab);
-      split.primitives.insert(split.primitives.end(), piece.primitives.begin(), piece.primitives.end());
+  // Cut along the capsule's axis or along a principal axis of the mesh, whichever does best
+  // (a torso is best cut into horizontal slabs, whatever its longest axis).
+  const Primitive single = best.primitives[0];
+  std::vector<Vector3d> directions;
+  if (single.kind == Primitive::Kind::kCapsule) directions.push_back((single.b - single.a).normalized());
+  Vector3d mean = Vector3d::Zero();
+  for (const Vector3d& v : vertices) mean += v;
+  mean /= static_cast<double>(vertices.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Vector3d& v : vertices) cov += (v - mean) * (v - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  for (int k = 2; k >= 0; --k) directions.push_back(eig.eigenvectors().col(k));
+  const double single_volume = best.volume;
+  for (const Vector3d& u : directions) {
+    double tmin = std::numeric_limits<double>::infinity(), tmax = -tmin;
+    for (const Vector3d& v : vertices) {
+      tmin = std::min(tmin, v.dot(u));
+      tmax = std::max(tmax, v.dot(u));
     }
-    split.volume = UnionVolume(split.primitives);
-    if (split.volume < (1.0 - options.split_gain) * best.volume) best = split;
+    for (int pieces = 2; pieces <= options.max_pieces; ++pieces) {
+      Fit split;
+      for (int k = 0; k < pieces; ++k) {
+        const double t0 = tmin + (tmax - tmin) * k / pieces;
+        const double t1 = k + 1 == pieces ? tmax : tmin + (tmax - tmin) * (k + 1) / pieces;
+        const std::vector<Vector3d> slab = SlabPoints(vertices, triangles, u, t0, t1);
+        if (slab.empty()) continue;
+        const Fit piece = FitPoints(slab);
+        split.primitives.insert(split.primitives.end(), piece.primitives.begin(), piece.primitives.end());
+      }
+      split.volume = UnionVolume(split.primitives);
+      if (split.volume < (1.0 - options.split_gain) * single_volume && split.volume < best.volume) best = split;
+    }
   }
   return best;
 }

@@ -18,10 +18,14 @@ namespace pointguard::robot_model {
 
 struct FitOptions {
   // A mesh whose single capsule is this many times its hull's volume is split along its axis
-  // into 2 or 3 capsules, when that lowers the enclosing volume by at least split_gain.
+  // (or a principal axis) into up to max_pieces capsules, when that lowers the enclosing volume
+  // by at least split_gain.
   double split_ratio = 1.8;
   double split_gain = 0.2;
   int max_pieces = 3;
+  // m^3: a part whose single capsule wastes less than this (a fingertip) is not split, as
+  // more primitives cost the controller more than the few cm^3 they save.
+  double min_split_excess = 2e-4;
 };
 
 struct Fit {
@@ -43,8 +47,8 @@ Fit FitCylinder(double radius, double length);
 double EnclosedFraction(std::span<const Eigen::Vector3d> points, std::span<const control::Primitive> primitives,
                         double tolerance = 1e-9);
 double PrimitiveVolume(const control::Primitive& p);
-// Volume of the union of primitives: exact for one, a deterministic grid estimate (relative
-// error below 1 %) for several.
+// Volume of the union of primitives: exact for one, a deterministic estimate for several
+// (cell centres of a 64-cell grid along the longest side; a few per cent).
 double UnionVolume(std::span<const control::Primitive> primitives);
 
 }  // namespace pointguard::robot_model
