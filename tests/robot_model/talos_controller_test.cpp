@@ -14,7 +14,7 @@ TEST(TalosController, ConstructsAndStepsWithinLimits) {
   const control::RobotModel model(testing::Talos().description);
   control::ControllerConfig config = control::ControllerConfig::FromModel(model);
   // Today's Controller reserves room for 64 pairs beyond the model's (held objects and gaze
-  // capsules); TALOS's 33 segments need 94. Skipped, with the reason, until the controller
+  // capsules); TALOS's 33 segments need 92. Skipped, with the reason, until the controller
   // sizes its collision world from the model.
   std::optional<control::Controller> built;
   try {
