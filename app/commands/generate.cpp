@@ -38,12 +38,18 @@ const bool kRegistered = pointguard::app::RegisterCommand(
       auto opts = std::make_shared<GenerateOptions>();
       cmd.add_option("scenario", opts->scenario,
                      "target motion: arc (counter-clockwise arcs, paper Fig. 10), static, "
-                     "random_walk, fast, occluded (a target passes behind the robot's hand)")
+                     "random_walk, fast, occluded (a target passes behind the robot's hand), step_away "
+                     "(a pair stepping away from 1 m to 3 m in 0.25 m steps)")
           ->required()
           ->check(CLI::IsMember(pointguard::robot_sim::TargetMotion::Names()));
       cmd.add_option("--out", opts->out, "dataset directory to write (mav0/ inside)")->required();
-      cmd.add_option("--width", opts->width_px, "image width [px]")->capture_default_str();
-      cmd.add_option("--height", opts->height_px, "image height [px]")->capture_default_str();
+      CLI::Option* width = cmd.add_option("--width", opts->width_px, "image width [px]")->capture_default_str();
+      CLI::Option* height = cmd.add_option("--height", opts->height_px, "image height [px]")->capture_default_str();
+      cmd.add_option("--rig", opts->rig_dir,
+                     "DIR with cam0/sensor.yaml and cam1/sensor.yaml (e.g. a EuRoC mav0/): their "
+                     "intrinsics, distortion, resolution and baseline, mounted on the head")
+          ->excludes(width)
+          ->excludes(height);
       cmd.add_option("--rate", opts->rate_hz, "frame rate [Hz]")->capture_default_str();
       cmd.add_option("--duration", opts->duration_s, "length [s]")->capture_default_str();
       cmd.add_option("--seed", opts->seed, "seed of the random walk, textures and noise")

@@ -73,6 +73,13 @@ const bool kRegistered = pointguard::app::RegisterCommand(
                    "keep libapriltag's corners (no sub-pixel edge fit)");
       cmd.add_option("--lost-after", tracking.lost_after_s, "a target unseen this long is lost [s]")
           ->capture_default_str();
+      cmd.add_option("--max-coast-sigma", tracking.max_coast_sigma_m,
+                     "an unseen target whose predicted position sigma exceeds this is lost [m]")
+          ->capture_default_str();
+      cmd.add_option("--fine-bands", opts->run.settings.fine_search_bands,
+                     "left-image bands searched at full resolution, one a frame, for a missed "
+                     "target (0 = none)")
+          ->capture_default_str();
       cmd.add_option("--lost-policy", opts->lost_policy,
                      "what the controller does with a lost target: hold_last or return_to_rest")
           ->capture_default_str();

@@ -121,16 +121,26 @@ StereoDetection StereoTagDetector::Detect(const datasets::StereoFrame& frame,
   result.t_ns = frame.t_ns;
   result.index = frame.index;
   result.full_frame = windows[0].empty() && windows[1].empty();
+  for (auto& eye : eyes_) eye.clear();
   DetectEye(0, frame.left, windows[0], result.full_frame, eyes_[0], result);
   DetectEye(1, frame.right, windows[1], result.full_frame, eyes_[1], result);
   Match(result);
   return result;
 }
 
+void StereoTagDetector::Extend(const datasets::StereoFrame& frame,
+                               const std::array<std::span<const SearchWindow>, 2>& windows,
+                               StereoDetection& result) {
+  if (windows[0].empty() && windows[1].empty()) return;
+  DetectEye(0, frame.left, windows[0], false, eyes_[0], result);
+  DetectEye(1, frame.right, windows[1], false, eyes_[1], result);
+  result.sightings.clear();
+  Match(result);
+}
+
 void StereoTagDetector::DetectEye(int eye, const cv::Mat& image, std::span<const SearchWindow> windows,
                                   bool full, std::vector<EyeDetection>& out,
                                   StereoDetection& result) {
-  out.clear();
   auto accept = [&](const calibration::TagDetection& det) {
     if (targets_.Find(det.id) == nullptr) {
       ++result.ignored_detections;

@@ -60,6 +60,8 @@ nlohmann::json ToJson(const TrackSummary& s) {
                        {"p95_m", optional(t.p95_m)},
                        {"rmse_depth_ratio", optional(t.rmse_depth_ratio)},
                        {"coasting_rmse_m", optional(t.coasting_rmse_m)},
+                       {"coasting_max_error_m", optional(t.coasting_max_error_m)},
+                       {"unflagged_far_rows", t.unflagged_far_rows},
                        {"sighting_rmse_m", optional(t.sighting_rmse_m)},
                        {"outliers", t.outliers}});
   }
@@ -95,6 +97,12 @@ TrackSummary RunTrack(const TrackOptions& options, std::ostream& log,
   if (!csv) throw std::runtime_error(csv_path.string() + ": cannot be written");
   csv << "#timestamp [ns],id,p_BT_x [m],p_BT_y [m],p_BT_z [m]\n";
   csv.precision(9);
+  // Beside targets.csv (whose columns stay the ground truth's): how each row came about.
+  const std::filesystem::path state_path = options.out / "targets_state.csv";
+  std::ofstream state_csv(state_path);
+  if (!state_csv) throw std::runtime_error(state_path.string() + ": cannot be written");
+  state_csv << "#timestamp [ns],id,state,predicted,position_sigma [m]\n";
+  state_csv.precision(6);
 
   TrackSummary summary;
   summary.dataset = options.dataset.string();
@@ -176,6 +184,8 @@ TrackSummary RunTrack(const TrackOptions& options, std::ostream& log,
       if (tracked.state == TrackState::kLost) continue;
       csv << frame.t_ns << ',' << t.id << ',' << tracked.p_BT.x() << ',' << tracked.p_BT.y() << ','
           << tracked.p_BT.z() << '\n';
+      state_csv << frame.t_ns << ',' << t.id << ',' << TrackStateName(tracked.state) << ','
+                << (tracked.visible ? 0 : 1) << ',' << tracked.position_sigma_m << '\n';
       ++t.rows;
       if (!tracked.visible) ++t.coasting_rows;
       if (truth_point != nullptr) {
@@ -183,8 +193,10 @@ TrackSummary RunTrack(const TrackOptions& options, std::ostream& log,
         if (tracked.visible) {
           acc[i].errors.push_back(e);
           acc[i].depth_ratios.push_back(e / std::max(1e-3, (X_C0B * truth_point->p_BT).z()));
+          if (e > kOutlierM) ++t.unflagged_far_rows;
         } else {
           acc[i].coasting_errors.push_back(e);
+          t.coasting_max_error_m = std::max(t.coasting_max_error_m.value_or(0.0), e);
         }
       }
     }
@@ -215,6 +227,8 @@ TrackSummary RunTrack(const TrackOptions& options, std::ostream& log,
   }
   csv.close();
   if (!csv) throw std::runtime_error(csv_path.string() + ": write failed");
+  state_csv.close();
+  if (!state_csv) throw std::runtime_error(state_path.string() + ": write failed");
   summary.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   summary.real_time_factor = summary.wall_s > 0 ? summary.dataset_s / summary.wall_s : 0;
   const std::filesystem::path json_path = options.out / "summary.json";

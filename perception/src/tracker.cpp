@@ -61,10 +61,14 @@ void ValidateTrackerSettings(const TrackerSettings& s) {
   if (!(s.coast_after_s > 0)) fail("coast_after_s", s.coast_after_s, "must be > 0");
   if (!(s.lost_after_s > s.coast_after_s)) fail("lost_after_s", s.lost_after_s, "must be above coast_after_s");
   if (!(s.max_extrapolation_s >= 0)) fail("max_extrapolation_s", s.max_extrapolation_s, "must be >= 0");
+  if (!(s.max_coast_sigma_m > 0)) fail("max_coast_sigma_m", s.max_coast_sigma_m, "must be > 0");
+  if (!(s.reacquire_agreement_m >= 0)) fail("reacquire_agreement_m", s.reacquire_agreement_m, "must be >= 0");
 }
 
-TrackedTarget PredictTrack(const TargetTrack& track, const TrackerSettings& settings,
-                           std::int64_t t_ns) {
+namespace {
+
+TrackedTarget Predict(const TargetTrack& track, const TrackerSettings& settings, std::int64_t t_ns,
+                      bool bound_sigma) {
   TrackedTarget out;
   out.id = track.id;
   out.hand = track.hand;
@@ -83,9 +87,10 @@ TrackedTarget PredictTrack(const TargetTrack& track, const TrackerSettings& sett
     // Hold the estimate of the last sighting (the filter's state is kept at that time).
     out.p_BT = track.x.head<3>();
     out.covariance_p_BT = track.P.topLeftCorner<3, 3>();
+    out.position_sigma_m = std::sqrt(std::max(0.0, out.covariance_p_BT.trace()));
     return out;
   }
-  out.state = out.age_s > settings.coast_after_s ? TrackState::kCoasting : TrackState::kTracking;
+  out.state = TrackState::kTracking;
   // Extrapolate at most max_extrapolation_s past the last sighting (and never backwards
   // further than the state's own time: the state is only valid forwards).
   const std::int64_t horizon_ns =
@@ -101,8 +106,37 @@ TrackedTarget PredictTrack(const TargetTrack& track, const TrackerSettings& sett
   }
   out.p_BT = x.head<3>();
   out.v_BT = x.tail<3>();
+  if (t_ns > target_ns) {
+    // Held at the horizon, the position grows no more certain: its covariance keeps growing.
+    Vector6d x_full = track.x;
+    P = track.P;
+    Propagate(static_cast<double>(t_ns - track.t_ns) * kNsToS,
+              settings.acceleration_noise * settings.acceleration_noise, x_full, P);
+  }
   out.covariance_p_BT = P.topLeftCorner<3, 3>();
+  out.position_sigma_m = std::sqrt(std::max(0.0, out.covariance_p_BT.trace()));
+  if (!out.visible) {
+    out.state = TrackState::kCoasting;
+    if (bound_sigma && out.position_sigma_m > settings.max_coast_sigma_m) {
+      out.state = TrackState::kLost;
+      out.p_BT = track.x.head<3>();
+      out.v_BT.setZero();
+      out.covariance_p_BT = track.P.topLeftCorner<3, 3>();
+      out.position_sigma_m = std::sqrt(std::max(0.0, out.covariance_p_BT.trace()));
+    }
+  }
   return out;
+}
+
+}  // namespace
+
+TrackedTarget PredictTrack(const TargetTrack& track, const TrackerSettings& settings, std::int64_t t_ns) {
+  return Predict(track, settings, t_ns, true);
+}
+
+TrackedTarget PredictTrackForSearch(const TargetTrack& track, const TrackerSettings& settings,
+                                    std::int64_t t_ns) {
+  return Predict(track, settings, t_ns, false);
 }
 
 Tracker::Tracker(const datasets::TargetsDescription& targets, const TrackerSettings& settings)
@@ -132,15 +166,9 @@ UpdateStatus Tracker::Update(std::int64_t t_ns, std::span<const TagSighting> sig
     Eigen::Matrix3d R = sighting->covariance_p_BT;
     R.diagonal().array() += floor_var;
     const double age_s = static_cast<double>(t_ns - track.t_ns) * kNsToS;
-    const bool restart = !track.initialized || age_s > settings_.lost_after_s ||
-                         track.consecutive_rejections >= settings_.reacquire_after_rejections;
-    if (restart) {
-      track.x << sighting->p_BT, Eigen::Vector3d::Zero();
-      track.P.setZero();
-      track.P.topLeftCorner<3, 3>() = R;
-      track.P.bottomRightCorner<3, 3>().diagonal().setConstant(
-          settings_.initial_velocity_sigma * settings_.initial_velocity_sigma);
-    } else {
+    bool restart = !track.initialized || age_s > settings_.lost_after_s ||
+                   track.consecutive_rejections >= settings_.reacquire_after_rejections;
+    if (!restart) {
       Vector6d x = track.x;
       Matrix6d P = track.P;
       Propagate(static_cast<double>(t_ns - track.t_ns) * kNsToS, q, x, P);
@@ -148,19 +176,31 @@ UpdateStatus Tracker::Update(std::int64_t t_ns, std::span<const TagSighting> sig
       const Eigen::Matrix3d S = P.topLeftCorner<3, 3>() + R;
       const Eigen::LDLT<Eigen::Matrix3d> S_ldlt(S);
       const double d2 = innovation.dot(S_ldlt.solve(innovation));
-      if (!(d2 <= settings_.gate_chi2)) {
+      if (d2 <= settings_.gate_chi2) {
+        const Eigen::Matrix<double, 6, 3> K = P.leftCols<3>() * S_ldlt.solve(Eigen::Matrix3d::Identity());
+        x += K * innovation;
+        // Joseph form keeps P symmetric positive definite.
+        Matrix6d IKH = Matrix6d::Identity();
+        IKH.leftCols<3>() -= K;
+        P = IKH * P * IKH.transpose() + K * R * K.transpose();
+        track.x = x;
+        track.P = P;
+      } else {
+        // Two gated-out sightings that agree are the target somewhere new, not an outlier.
+        restart = track.consecutive_rejections > 0 &&
+                  (sighting->p_BT - track.p_BT_rejected).norm() <= settings_.reacquire_agreement_m;
         ++track.consecutive_rejections;
         ++track.rejections;
-        continue;  // an outlier: the track keeps its state and ages
+        track.p_BT_rejected = sighting->p_BT;
+        if (!restart) continue;  // an outlier: the track keeps its state and ages
       }
-      const Eigen::Matrix<double, 6, 3> K = P.leftCols<3>() * S_ldlt.solve(Eigen::Matrix3d::Identity());
-      x += K * innovation;
-      // Joseph form keeps P symmetric positive definite.
-      Matrix6d IKH = Matrix6d::Identity();
-      IKH.leftCols<3>() -= K;
-      P = IKH * P * IKH.transpose() + K * R * K.transpose();
-      track.x = x;
-      track.P = P;
+    }
+    if (restart) {
+      track.x << sighting->p_BT, Eigen::Vector3d::Zero();
+      track.P.setZero();
+      track.P.topLeftCorner<3, 3>() = R;
+      track.P.bottomRightCorner<3, 3>().diagonal().setConstant(
+          settings_.initial_velocity_sigma * settings_.initial_velocity_sigma);
     }
     track.initialized = true;
     track.t_ns = t_ns;

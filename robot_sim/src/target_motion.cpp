@@ -44,13 +44,18 @@ double Ease(double s) { return 0.5 * (1.0 - std::cos(kPi * std::clamp(s, 0.0, 1.
 }  // namespace
 
 const std::vector<std::string>& TargetMotion::Names() {
-  static const std::vector<std::string> kNames = {"arc", "static", "random_walk", "fast", "occluded"};
+  static const std::vector<std::string> kNames = {"arc", "static", "random_walk", "fast", "occluded",
+                                                     "step_away"};
   return kNames;
 }
 
 TargetMotion::TargetMotion(std::string_view scenario, std::uint64_t seed, double duration_s,
-                           const Vector3d& p_BC, const Vector3d& p_B_occluder)
-    : name_(scenario), duration_s_(duration_s), p_BC_(p_BC), p_B_occluder_(p_B_occluder) {
+                           const Vector3d& p_BC, const Vector3d& p_B_occluder, const Vector3d& zhat_BC)
+    : name_(scenario),
+      duration_s_(duration_s),
+      p_BC_(p_BC),
+      p_B_occluder_(p_B_occluder),
+      zhat_BC_(zhat_BC.normalized()) {
   const auto& names = Names();
   if (std::find(names.begin(), names.end(), name_) == names.end()) {
     std::string list;
@@ -59,6 +64,14 @@ TargetMotion::TargetMotion(std::string_view scenario, std::uint64_t seed, double
   }
   if (!(duration_s > 0) || !std::isfinite(duration_s)) {
     throw std::invalid_argument("duration " + std::to_string(duration_s) + " s is not positive");
+  }
+  if (name_ == "step_away") {
+    Gaussian noise(seed);
+    for (std::size_t i = 0; i < 2; ++i) {
+      sway_phase_[i] = 2 * kPi * Vector3d(noise(), noise(), noise());
+      tilt_[i] = (0.15 * noise.Vector()).cwiseMax(-0.35).cwiseMin(0.35);
+    }
+    return;
   }
   if (name_ != "random_walk") return;
 
@@ -136,6 +149,24 @@ std::array<TargetMotion::Pose, 2> TargetMotion::At(double t) const {
     return {Pose{behind + Vector3d(0, y, 0), Vector3d(0.15, 0.1, 0.0)},
             Pose{Vector3d(0.80, 0.20, 1.00), Vector3d(-0.1, 0.2, -0.1)}};
   }
+  if (name_ == "step_away") {
+    // Side by side across the line of sight: the right hand's target on the image's right.
+    const Vector3d right = (-Vector3d::UnitY() - (-Vector3d::UnitY()).dot(zhat_BC_) * zhat_BC_).normalized();
+    const Vector3d down = zhat_BC_.cross(right);
+    const double d = StepAwayDistance(t, T);
+    std::array<Pose, 2> pose;
+    for (std::size_t i = 0; i < 2; ++i) {
+      const Vector3d& phase = sway_phase_[i];
+      // A held card sways by a few millimetres at about 1 Hz.
+      const Vector3d sway(0.003 * std::sin(2 * kPi * 0.9 * t + phase.x()),
+                          0.003 * std::sin(2 * kPi * 0.7 * t + phase.y()),
+                          0.004 * std::sin(2 * kPi * 0.5 * t + phase.z()));
+      const double side = i == 0 ? 0.12 : -0.12;
+      pose[i].p_BT = p_BC_ + d * zhat_BC_ + side * right + 0.05 * down + sway;
+      pose[i].tilt = tilt_[i] + 0.03 * Vector3d(std::sin(1.1 * t + phase.x()), std::sin(0.8 * t + phase.y()), 0);
+    }
+    return pose;
+  }
   // random_walk
   const double index = t / kWalkStepS;
   const std::size_t i0 = std::min(static_cast<std::size_t>(index), walk_.size() - 1);
@@ -147,6 +178,19 @@ std::array<TargetMotion::Pose, 2> TargetMotion::At(double t) const {
     pose[k].tilt = (1 - a) * walk_[i0][k].tilt + a * walk_[i1][k].tilt;
   }
   return pose;
+}
+
+double TargetMotion::StepAwayDistance(double t_s, double duration_s) {
+  constexpr int kSteps = 9;         // 1.0, 1.25, ..., 3.0 m
+  constexpr double kMoveS = 0.2;    // each step is taken in this long [s]
+  const double dwell = duration_s / kSteps;
+  const double s = std::clamp(t_s, 0.0, duration_s) / dwell;
+  const int step = std::min(kSteps - 1, static_cast<int>(s));
+  const double into_step_s = (s - step) * dwell;
+  // The move to the next step ends as the step's dwell does.
+  double d = 1.0 + 0.25 * step;
+  if (step < kSteps - 1) d += 0.25 * Ease((into_step_s - (dwell - kMoveS)) / kMoveS);
+  return d;
 }
 
 Eigen::Isometry3d TargetMotion::Facing(const Pose& pose) const {

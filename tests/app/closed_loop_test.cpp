@@ -17,7 +17,8 @@ TEST(ClosedLoop, TheGoalFollowsTheTracksPredictionAtEveryTickUntilTheHorizon) {
   const control::RobotModel model =
       robot_sim::LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
   const control::ControllerConfig config = control::ControllerConfig::FromModel(model);
-  const perception::TrackerSettings tracking;
+  perception::TrackerSettings tracking;
+  tracking.max_coast_sigma_m = 1e9;  // the time bounds alone (the sigma bound: below)
   ClosedLoop loop(model, config, tracking, model.rest_configuration(), false, std::nullopt);
 
   const Vector3d p0(0.30, -0.20, 0.90), v(0.0, 0.10, -0.05);  // m, m/s, in F = W
@@ -50,6 +51,36 @@ TEST(ClosedLoop, TheGoalFollowsTheTracksPredictionAtEveryTickUntilTheHorizon) {
       EXPECT_LT((goal - at_horizon).norm(), 1e-12) << "hold_last keeps the last goal; tick " << tick;
     }
   }
+}
+
+// An unseen target's prediction reaches the controller only while its position sigma is within
+// the tracker's max_coast_sigma_m; past it the controller sees the target lost and holds.
+TEST(ClosedLoop, ATargetWhosePredictionIsNoLongerTrustedIsHandedOnAsLost) {
+  const control::RobotModel model =
+      robot_sim::LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
+  const control::ControllerConfig config = control::ControllerConfig::FromModel(model);
+  const perception::TrackerSettings tracking;  // the default bound
+  ClosedLoop loop(model, config, tracking, model.rest_configuration(), false, std::nullopt);
+  TargetHandoff handoff;
+  handoff.has_track[0] = true;
+  perception::TargetTrack& track = handoff.tracks[0];
+  track.initialized = true;
+  track.visible = true;
+  track.t_ns = 0;
+  track.x << 0.30, -0.20, 0.90, 0.0, 0.10, -0.05;
+  track.P.setIdentity();
+  track.P *= 1e-6;
+  loop.Deliver(handoff, 0);
+  bool lost = false;
+  for (std::int64_t tick = 1; tick <= 100 && !lost; ++tick) {
+    const std::int64_t t_ns = tick * 5'000'000;
+    loop.Tick(tick, t_ns, 0);
+    const perception::TrackedTarget predicted = perception::PredictTrack(track, tracking, t_ns);
+    lost = loop.track_state()[0] == perception::TrackState::kLost;
+    EXPECT_EQ(lost, !predicted.visible && predicted.position_sigma_m > tracking.max_coast_sigma_m)
+        << "tick " << tick;
+  }
+  EXPECT_TRUE(lost) << "lost well before lost_after_s";
 }
 
 }  // namespace

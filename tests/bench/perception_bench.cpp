@@ -1,7 +1,10 @@
 // Perception benchmarks on 640x480 stereo pairs of the default synthetic rig, one core:
 //   - full-frame mode: both images searched, refined, matched, fitted, tracked; goal median <= 20 ms;
 //   - ROI mode: windows around the tracked targets (a full frame every 10th); goal median <= 4 ms;
-//   - `track` on a 600-frame dataset (60 s at 10 Hz) including PNG decoding; goal >= 10x real time.
+//   - `track` on a 600-frame dataset (60 s at 10 Hz) including PNG decoding; goal >= 10x real time;
+//   - `track` on the step_away set (752x480, EuRoC's intrinsics, a 7 cm pair from 1 m to 3 m),
+//     goal >= 10x real time, beside plain libapriltag on its whole images at quad_decimate 1
+//     and 2 (per stereo frame), the search the range policy avoids doing every frame.
 // Per-frame medians and p99 are measured by the benchmark itself (Google Benchmark reports
 // means) in thread CPU time, which is what one core spends whatever else the machine runs,
 // and printed side by side at the end (wall-clock medians beside them).
@@ -19,6 +22,8 @@
 #include <vector>
 
 #include "pointguard/app/generate/dataset_generator.h"
+#include "pointguard/calibration/apriltag_detector.h"
+#include "pointguard/datasets/euroc_dataset.h"
 #include "pointguard/perception/target_perception.h"
 #include "pointguard/perception/track_run.h"
 
@@ -148,6 +153,70 @@ void BM_TrackDataset600(benchmark::State& state) {
 }
 BENCHMARK(BM_TrackDataset600)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// The step_away set (135 frames), generated once into the build tree.
+std::filesystem::path StepAwayDataset() {
+  const std::filesystem::path dir = std::filesystem::path(POINTGUARD_BINARY_DIR) / "bench-data" / "step-away-135";
+  if (!std::filesystem::exists(dir / "mav0" / "targets0" / "data.csv")) {
+    pointguard::app::GenerateOptions options;
+    options.scenario = "step_away";
+    options.duration_s = 13.5;
+    options.tag_size_m = 0.07;
+    options.noise_sigma = 1;
+    options.rig_dir = std::filesystem::path(POINTGUARD_SOURCE_DIR) / "tests" / "data" / "euroc_mh01";
+    options.out = dir;
+    std::fprintf(stderr, "generating %s (135 frames, once)...\n", dir.string().c_str());
+    pointguard::app::GenerateDataset(options);
+  }
+  return dir;
+}
+
+void BM_TrackStepAway(benchmark::State& state) {
+  perception::TrackOptions options;
+  options.dataset = StepAwayDataset();
+  options.out = std::filesystem::path(POINTGUARD_BINARY_DIR) / "bench-data" / "step-away-135-track";
+  perception::TrackSummary summary;
+  std::vector<double> factors;
+  for (auto _ : state) {
+    std::ostringstream log;
+    const double cpu_start = ThreadCpuMs();
+    summary = perception::RunTrack(options, log);
+    factors.push_back(summary.dataset_s / (1e-3 * (ThreadCpuMs() - cpu_start)));
+  }
+  const double median = Percentile(factors, 0.5);
+  state.counters["real_time_factor_cpu"] = median;
+  state.counters["processing_ms_median"] = summary.processing_ms_median;
+  state.counters["processing_ms_p99"] = summary.processing_ms_p99;
+  state.counters["full_frame_searches"] = static_cast<double>(summary.full_frame_searches);
+  g_results["step_away"] = {median, summary.processing_ms_median};
+  g_wall_medians["step_away"] = summary.real_time_factor;
+}
+BENCHMARK(BM_TrackStepAway)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// Plain libapriltag (its defaults) on both whole images of the step_away frames.
+void PlainStereo(benchmark::State& state, float quad_decimate) {
+  const pointguard::datasets::EurocReader reader(StepAwayDataset());
+  std::vector<pointguard::datasets::StereoFrame> frames;
+  for (std::size_t k = 0; k < reader.size(); k += 9) frames.push_back(reader.Read(k));
+  pointguard::calibration::AprilTagDetectorSettings settings;
+  settings.quad_decimate = quad_decimate;
+  pointguard::calibration::AprilTagDetector detector(settings);
+  std::vector<double> ms;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const auto& frame = frames[k++ % frames.size()];
+    const double cpu_start = ThreadCpuMs();
+    benchmark::DoNotOptimize(detector.Detect(frame.left).size() + detector.Detect(frame.right).size());
+    ms.push_back(ThreadCpuMs() - cpu_start);
+  }
+  const std::string name = quad_decimate == 1.0f ? "plain_d1" : "plain_d2";
+  state.counters["median_cpu_ms"] = Percentile(ms, 0.5);
+  g_results[name] = {Percentile(ms, 0.5), Percentile(ms, 0.99)};
+}
+void BM_PlainApriltagDecimate1(benchmark::State& state) { PlainStereo(state, 1.0f); }
+void BM_PlainApriltagDecimate2(benchmark::State& state) { PlainStereo(state, 2.0f); }
+BENCHMARK(BM_PlainApriltagDecimate1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_PlainApriltagDecimate2)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -170,6 +239,15 @@ int main(int argc, char** argv) {
   if (g_results.count("track600")) {
     std::printf("  track, 600 frames incl. decoding: %.1fx real time in %.1f s CPU (wall: %.1fx)   (goal >= 10x)\n",
                 g_results["track600"].first, g_results["track600"].second, g_wall_medians["track600"]);
+  }
+  if (g_results.count("step_away")) {
+    std::printf("  track, step_away 752x480 (135 frames) incl. decoding: %.1fx real time CPU, per frame median %.2f ms "
+                "(wall: %.1fx)   (goal >= 10x)\n",
+                g_results["step_away"].first, g_results["step_away"].second, g_wall_medians["step_away"]);
+  }
+  if (g_results.count("plain_d1") && g_results.count("plain_d2")) {
+    std::printf("  plain libapriltag, both 752x480 images: decimate 1 median %.2f ms, decimate 2 median %.2f ms CPU\n",
+                g_results["plain_d1"].first, g_results["plain_d2"].first);
   }
   return 0;
 }

@@ -24,3 +24,8 @@ pointguard_add_cli_test(detect_huge_blur_fails
 pointguard_add_cli_test(detect_huge_blur_message
   COMMAND detect --blur 200 ${PROJECT_SOURCE_DIR}/tests/perception/data/apriltag-upstream/34139872896_defdb2f8d9_c.jpg
   PASS_REGEX "quad_sigma: 200\\.0+ must be in 0\\.\\.20")
+
+# The range comparison of docs/perception.md: pointguard's perception next to plain libapriltag.
+add_executable(perception_range_report ${CMAKE_CURRENT_SOURCE_DIR}/range_report_main.cpp)
+target_link_libraries(perception_range_report PRIVATE pointguard::perception pointguard::warnings)
+set_target_properties(perception_range_report PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -119,11 +119,14 @@ TEST(Tracker, OutlierIsGatedAndAPersistentJumpIsReacquired) {
       << "after " << settings.reacquire_after_rejections << " rejections the filter restarts there";
 }
 
+// With the sigma bound lifted, the time bounds alone: an unseen target is a prediction
+// (coasting) up to lost_after_s, then lost and held.
 TEST(Tracker, UnseenTargetCoastsThenIsLostAndHeld) {
   TrackerSettings settings;
   settings.coast_after_s = 0.15;
   settings.lost_after_s = 0.6;
   settings.max_extrapolation_s = 0.25;
+  settings.max_coast_sigma_m = 1e9;
   Tracker tracker(TwoTargets(), settings);
   const Eigen::Vector3d p0(0.8, 0, 1.0), v(0.2, 0, 0);
   std::int64_t t = 0;
@@ -135,7 +138,8 @@ TEST(Tracker, UnseenTargetCoastsThenIsLostAndHeld) {
   const Eigen::Vector3d p_last = p0 + v * (last * 1e-9);
   tracker.Update(t, {});  // nothing seen
   EXPECT_FALSE(tracker.Predict(0, t).visible);
-  EXPECT_EQ(tracker.Predict(0, last + 100'000'000).state, TrackState::kTracking);
+  EXPECT_EQ(tracker.Predict(0, last + 50'000'000).state, TrackState::kCoasting)
+      << "unseen in the latest frame: a prediction, not a measurement";
   EXPECT_EQ(tracker.Predict(0, last + 200'000'000).state, TrackState::kCoasting);
   // Extrapolation stops at max_extrapolation_s past the last sighting.
   const TrackedTarget coasting = tracker.Predict(0, last + 500'000'000);
@@ -147,6 +151,68 @@ TEST(Tracker, UnseenTargetCoastsThenIsLostAndHeld) {
   EXPECT_LT((lost.p_BT - p_last).norm(), 1e-3);
   EXPECT_EQ(lost.lost_policy, LostTargetPolicy::kHoldLast) << "hold_last is the documented default";
   EXPECT_NEAR(lost.age_s, 0.7, 1e-12);
+}
+
+// The default bound: the prediction of an unseen target is handed on only while its position
+// sigma stays within max_coast_sigma_m; the sigma grows with the age, and past the bound the
+// target is lost (held at its last sighting) long before lost_after_s.
+TEST(Tracker, UnseenTargetIsLostOnceItsPositionSigmaExceedsTheBound) {
+  TrackerSettings settings;
+  settings.acceleration_noise = 0.3;  // a slow target: its prediction stays trusted a while
+  Tracker tracker(TwoTargets(), settings);
+  const Eigen::Vector3d p0(0.8, 0, 1.0), v(0.1, 0, 0);
+  std::int64_t t = 0;
+  for (int k = 0; k < 30; ++k, t += kFrameNs) {
+    const TagSighting s = Sighting(0, p0 + v * (t * 1e-9));
+    tracker.Update(t, std::span(&s, 1));
+  }
+  const std::int64_t last = t - kFrameNs;
+  tracker.Update(t, {});
+  double previous_sigma = 0;
+  std::int64_t lost_at = -1;
+  for (std::int64_t age = 10'000'000; age <= 590'000'000; age += 10'000'000) {
+    const TrackedTarget target = tracker.Predict(0, last + age);
+    if (target.state == TrackState::kLost) {
+      lost_at = age;
+      EXPECT_EQ(target.v_BT, Eigen::Vector3d::Zero());
+      EXPECT_LT((target.p_BT - (p0 + v * (last * 1e-9))).norm(), 1e-3) << "held at the last sighting";
+      break;
+    }
+    EXPECT_EQ(target.state, TrackState::kCoasting) << "age " << age;
+    EXPECT_FALSE(target.visible);
+    EXPECT_GT(target.position_sigma_m, previous_sigma) << "the covariance grows; age " << age;
+    EXPECT_LE(target.position_sigma_m, settings.max_coast_sigma_m);
+    EXPECT_NEAR(target.position_sigma_m, std::sqrt(target.covariance_p_BT.trace()), 1e-12);
+    previous_sigma = target.position_sigma_m;
+  }
+  ASSERT_GT(lost_at, 0) << "lost before lost_after_s";
+  EXPECT_GT(lost_at, 100'000'000) << "a slow target's prediction is trusted past one frame";
+  // With the default (hand-motion) acceleration noise one missed 10 Hz frame is already too much.
+  Tracker fast(TwoTargets());
+  for (std::int64_t k = 0; k < 30; ++k) {
+    const TagSighting s = Sighting(0, p0 + v * (k * kFrameNs * 1e-9));
+    fast.Update(k * kFrameNs, std::span(&s, 1));
+  }
+  fast.Update(30 * kFrameNs, {});
+  EXPECT_EQ(fast.Predict(0, 30 * kFrameNs).state, TrackState::kLost);
+}
+
+// Two gated-out sightings that agree restart the filter at the second: a target that jumped.
+TEST(Tracker, AJumpSeenTwiceIsReacquiredAtTheSecondSighting) {
+  Tracker tracker(TwoTargets());
+  const Eigen::Vector3d near(0.8, 0, 1.0), far(1.8, 0, 1.0);
+  std::int64_t t = 0;
+  for (int k = 0; k < 10; ++k, t += kFrameNs) {
+    const TagSighting s = Sighting(0, near);
+    tracker.Update(t, std::span(&s, 1));
+  }
+  const TagSighting jump = Sighting(0, far);
+  tracker.Update(t, std::span(&jump, 1));
+  EXPECT_FALSE(tracker.tracks()[0].visible) << "one sighting a metre away is an outlier";
+  t += kFrameNs;
+  tracker.Update(t, std::span(&jump, 1));
+  EXPECT_TRUE(tracker.tracks()[0].visible);
+  EXPECT_LT((tracker.Predict(0, t).p_BT - far).norm(), 1e-3);
 }
 
 TEST(Tracker, NeverSeenTargetIsLostWithInfiniteAge) {

@@ -9,6 +9,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "pointguard/calibration/sensor_yaml.h"
 #include "pointguard/control/kinematics.h"
 #include "pointguard/datasets/euroc_dataset.h"
 #include "pointguard/robot_sim/head_rig.h"
@@ -49,6 +50,20 @@ void Validate(const GenerateOptions& o) {
   if (!(o.tag_size_m > 0) || o.tag_size_m > 1) fail("--tag-size", std::to_string(o.tag_size_m), "m is not in (0, 1]");
 }
 
+// The rig of `dir`'s two sensor.yaml files, mounted where `head` is: its midpoint at the head
+// rig's, C0 turned as the head's C0 (the file's T_BS names another body's frame).
+calibration::StereoRig MountedRig(const std::filesystem::path& dir, const calibration::StereoRig& head) {
+  calibration::StereoRig rig = calibration::ReadStereoRig(dir / "cam0" / "sensor.yaml", dir / "cam1" / "sensor.yaml");
+  const Eigen::Isometry3d X_C0C1 = rig.X_C0C1();
+  Eigen::Isometry3d X_BM = head.X_BC0;  // the midpoint frame, turned as C0
+  X_BM.translation() = head.CentreInB();
+  // C0 sits half the baseline from the midpoint, against the direction to C1.
+  rig.X_BC0 = X_BM * Eigen::Translation3d(-0.5 * X_C0C1.translation());
+  rig.X_BC1 = rig.X_BC0 * X_C0C1;
+  rig.rate_hz = head.rate_hz;
+  return rig;
+}
+
 }  // namespace
 
 struct SyntheticSequence::Impl {
@@ -73,6 +88,7 @@ struct SyntheticSequence::Impl {
                                        : robot_sim::RestWith(model, robot_sim::kGeneratePosture);
     control::ForwardKinematics(model, q, ws);
     rig = robot_sim::HumanoidHeadRig(o.width_px, o.height_px, o.rate_hz, model, ws);
+    if (!o.rig_dir.empty()) rig = MountedRig(o.rig_dir, rig);
     const Eigen::Vector3d p_BC = rig.CentreInB();
     Eigen::Vector3d p_B_hand = Eigen::Vector3d::Zero();
     if (occluded) {
@@ -81,7 +97,9 @@ struct SyntheticSequence::Impl {
       const control::Primitive& primitive = hand.primitives.front();
       p_B_hand = ws.X_BL(hand.link) * (0.5 * (primitive.a + primitive.b));
     }
-    motion = std::make_unique<robot_sim::TargetMotion>(o.scenario, o.seed, o.duration_s, p_BC, p_B_hand);
+    const Eigen::Vector3d zhat_BC = (rig.X_BC0.linear() * Eigen::Vector3d::UnitZ()).normalized();
+    motion = std::make_unique<robot_sim::TargetMotion>(o.scenario, o.seed, o.duration_s, p_BC, p_B_hand,
+                                                       zhat_BC);
 
     robot_sim::RenderSettings settings;
     settings.tag_size_m = o.tag_size_m;
@@ -99,10 +117,11 @@ struct SyntheticSequence::Impl {
         throw std::runtime_error("--background: '" + photo + "': cannot read the image");
       }
     }
-    renderer = std::make_unique<robot_sim::StereoRenderer>(
-        rig, settings,
-        robot_sim::MakeBackground(
-            o.background_photo.empty() ? robot_sim::DefaultBackgroundPhoto() : o.background_photo, o.seed));
+    robot_sim::Background background = robot_sim::MakeBackground(
+        o.background_photo.empty() ? robot_sim::DefaultBackgroundPhoto() : o.background_photo, o.seed);
+    // step_away goes out to 3 m from the cameras: the wall stands behind that.
+    if (o.scenario == "step_away") background.wall_x_m = 4.5;
+    renderer = std::make_unique<robot_sim::StereoRenderer>(rig, settings, std::move(background));
     scene.occluders = robot_sim::RobotOccluders(model, ws);
     scene.targets.resize(2);
     targets = {settings.tag_family, settings.tag_size_m,

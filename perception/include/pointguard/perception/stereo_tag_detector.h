@@ -99,6 +99,10 @@ class StereoTagDetector {
   // times faster, in an image decimated more than the detector's default).
   StereoDetection Detect(const datasets::StereoFrame& frame,
                          const std::array<std::span<const SearchWindow>, 2>& windows);
+  // Searches more windows of the frame `result` came from (the latest Detect), keeping what
+  // was found there, and matches both eyes again: a coarse-to-fine search of one frame.
+  void Extend(const datasets::StereoFrame& frame,
+              const std::array<std::span<const SearchWindow>, 2>& windows, StereoDetection& result);
 
   const calibration::StereoRig& rig() const { return rig_; }
   const datasets::TargetsDescription& targets() const { return targets_; }
@@ -114,6 +118,7 @@ class StereoTagDetector {
     int refined_edges;
     double edge_rms;  // [grey levels]
   };
+  // Appends to `out` (a tag found twice keeps its better quad).
   void DetectEye(int eye, const cv::Mat& image, std::span<const SearchWindow> windows, bool full,
                  std::vector<EyeDetection>& out, StereoDetection& result);
   void Match(StereoDetection& result) const;

@@ -2,6 +2,10 @@
 // `pointguard track --dataset DIR --out DIR`: perception alone over a recorded dataset.
 //   OUT/targets.csv   "#timestamp [ns],id,p_BT_x [m],p_BT_y [m],p_BT_z [m]" (the ground-truth
 //                     columns), one row per target per frame in which it is tracked or coasting
+//   OUT/targets_state.csv  "#timestamp [ns],id,state,predicted,position_sigma [m]": one row per
+//                     row of targets.csv, in its order: tracking|coasting, 1 when the row is
+//                     a prediction (the target unseen in that frame), and sqrt of the trace of
+//                     its position covariance
 //   OUT/summary.json  frames, detection rate per target, errors against the ground truth when
 //                     the dataset has it, processing time per frame
 #include <cstddef>
@@ -48,6 +52,8 @@ struct TargetTrackSummary {
   std::optional<double> rmse_m, p95_m;      // tracker output vs ground truth, sighted rows [m]
   std::optional<double> rmse_depth_ratio;   // rms of |error| / true depth (C0 z), sighted rows
   std::optional<double> coasting_rmse_m;    // tracker output vs ground truth, unseen rows [m]
+  std::optional<double> coasting_max_error_m;  // the worst of those [m]
+  std::size_t unflagged_far_rows = 0;  // sighted (not predicted) rows more than 5 cm off
   std::optional<double> sighting_rmse_m;    // raw triangulated sightings vs ground truth [m]
   std::size_t outliers = 0;  // triangulated sightings more than 5 cm from the ground truth
 };

@@ -5,8 +5,11 @@
 //
 // State per target: p_BT, v_BT in B; white-acceleration process noise. A sighting enters
 // with its own covariance (from the stereo fit), floored. States, by the age since the last
-// accepted sighting: tracking (age <= coast_after_s), coasting (extrapolated, up to
-// lost_after_s), lost (the consumer applies lost_policy).
+// accepted sighting: tracking (age <= coast_after_s and sighted in the latest frame),
+// coasting (predicted: unseen, extrapolated, while the prediction's position sigma stays
+// within max_coast_sigma_m and its age within lost_after_s), lost (the consumer applies
+// lost_policy). A prediction is never handed on once its covariance says it may be
+// centimetres off.
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -40,6 +43,13 @@ struct TrackerSettings {
   int reacquire_after_rejections = 3; // consecutive gated-out sightings restart the filter
   double coast_after_s = 0.15;        // older than this: coasting [s]
   double lost_after_s = 0.6;          // older than this: lost [s]
+  // An unseen target whose predicted position sigma (sqrt of the trace of its covariance)
+  // exceeds this is lost [m]. With the default acceleration noise one missed 10 Hz frame
+  // already exceeds it: the constant-velocity guess of a hand-held target is not trusted.
+  double max_coast_sigma_m = 0.05;
+  // Two consecutive gated-out sightings this close to each other [m] restart the filter at
+  // the second (a target that jumped, e.g. stepped back), before reacquire_after_rejections.
+  double reacquire_agreement_m = 0.02;
   double max_extrapolation_s = 0.25;  // predictions never extrapolate further past a sighting [s]
   LostTargetPolicy lost_policy = LostTargetPolicy::kHoldLast;
 };
@@ -56,6 +66,7 @@ struct TargetTrack {
   Eigen::Matrix<double, 6, 1> x = Eigen::Matrix<double, 6, 1>::Zero();  // [p_BT; v_BT]
   Eigen::Matrix<double, 6, 6> P = Eigen::Matrix<double, 6, 6>::Zero();
   int consecutive_rejections = 0;
+  Eigen::Vector3d p_BT_rejected = Eigen::Vector3d::Zero();  // the latest gated-out sighting [m]
   bool visible = false;                  // the latest frame gave an accepted sighting
   std::size_t sightings = 0, rejections = 0;
 };
@@ -63,7 +74,8 @@ struct TargetTrack {
 // A target as the consumer sees it at `stamp_ns`.
 // Invariant: state == kLost  =>  v_BT == 0 and p_BT is the estimate at the last sighting
 // (or zero when never seen, with age_s infinite); otherwise p_BT/v_BT are the filter's
-// estimate extrapolated to min(stamp_ns, last sighting + max_extrapolation_s).
+// estimate extrapolated to min(stamp_ns, last sighting + max_extrapolation_s), and
+// state == kCoasting  <=>  !visible (a prediction, position_sigma_m <= max_coast_sigma_m).
 struct TrackedTarget {
   int id = 0;
   datasets::Hand hand = datasets::Hand::kRight;
@@ -73,6 +85,7 @@ struct TrackedTarget {
   bool visible = false;  // sighted in the latest frame
   TrackState state = TrackState::kLost;
   double age_s = 0;      // since the last accepted sighting [s]
+  double position_sigma_m = 0;  // sqrt(trace(covariance_p_BT)) [m]
   std::int64_t stamp_ns = 0;
   LostTargetPolicy lost_policy = LostTargetPolicy::kHoldLast;
 };
@@ -80,6 +93,10 @@ struct TrackedTarget {
 // Pure: the track seen at t_ns. Allocation-free (callable from the control thread).
 TrackedTarget PredictTrack(const TargetTrack& track, const TrackerSettings& settings,
                            std::int64_t t_ns);
+// The filter's extrapolation whatever its sigma (the state still lost past lost_after_s):
+// where to search for a target that is not trusted enough to be handed on.
+TrackedTarget PredictTrackForSearch(const TargetTrack& track, const TrackerSettings& settings,
+                                    std::int64_t t_ns);
 
 enum class UpdateStatus { kOk, kOutOfOrder };
 

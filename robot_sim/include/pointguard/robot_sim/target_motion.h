@@ -10,6 +10,9 @@
 //   fast         Lissajous motion at up to about 1.2 m/s and 3 rad/s
 //   occluded     the right-hand target sweeps sideways behind the robot's raised right hand
 //                (the posture in kOccludedPosture), the left one stays still
+//   step_away    a pair held side by side, 0.24 m apart, on the cameras' line of sight, stepping
+//                away from 1 m to 3 m in nine 0.25 m steps (each held duration / 9, moved in
+//                0.2 s), with a small hand sway and a tilt drawn from the seed
 #include <array>
 #include <cstdint>
 #include <string>
@@ -45,10 +48,15 @@ class TargetMotion {
   static const std::vector<std::string>& Names();
 
   // p_BC: the camera (midpoint) position the tags turn to; p_B_occluder: for `occluded`, a
-  // point on the occluding hand, whose line of sight the target crosses. Throws
-  // std::invalid_argument naming the scenario when it is unknown, or a non-positive duration.
+  // point on the occluding hand, whose line of sight the target crosses; zhat_BC: for
+  // `step_away`, the cameras' viewing direction (unit, in B). Throws std::invalid_argument
+  // naming the scenario when it is unknown, or a non-positive duration.
   TargetMotion(std::string_view scenario, std::uint64_t seed, double duration_s,
-               const Eigen::Vector3d& p_BC, const Eigen::Vector3d& p_B_occluder = Eigen::Vector3d::Zero());
+               const Eigen::Vector3d& p_BC, const Eigen::Vector3d& p_B_occluder = Eigen::Vector3d::Zero(),
+               const Eigen::Vector3d& zhat_BC = Eigen::Vector3d::UnitX());
+
+  // step_away: the distance from the cameras [m] the pair is held at, at t [s].
+  static double StepAwayDistance(double t_s, double duration_s);
 
   const std::string& name() const { return name_; }
   double duration_s() const { return duration_s_; }
@@ -66,7 +74,8 @@ class TargetMotion {
 
   std::string name_;
   double duration_s_;
-  Eigen::Vector3d p_BC_, p_B_occluder_;
+  Eigen::Vector3d p_BC_, p_B_occluder_, zhat_BC_;
+  std::array<Eigen::Vector3d, 2> sway_phase_, tilt_;  // step_away, from the seed
   // random_walk: the walk sampled every kWalkStepS, interpolated linearly.
   std::vector<std::array<Pose, 2>> walk_;
 };

@@ -38,6 +38,11 @@ struct GenerateOptions {
   double tag_size_m = 0.08;               // outer black edge [m]
   std::filesystem::path background_photo; // wall texture; empty = opencv-doc's building.jpg
   std::filesystem::path robot_model;      // empty = robot_sim/models/humanoid.yaml
+  // A directory with cam0/sensor.yaml and cam1/sensor.yaml (e.g. a EuRoC dataset's mav0/):
+  // its intrinsics, distortion, resolution (instead of width/height) and the pose of cam1 in
+  // cam0, mounted with the rig's midpoint and orientation where the head's cameras are.
+  // Empty = the humanoid's own head rig.
+  std::filesystem::path rig_dir;
 };
 
 // The frames of a synthetic sequence, rendered on demand: what GenerateDataset writes, and
