@@ -90,7 +90,7 @@ TrackedTarget Predict(const TargetTrack& track, const TrackerSettings& settings,
     out.position_sigma_m = std::sqrt(std::max(0.0, out.covariance_p_BT.trace()));
     return out;
   }
-  out.state = TrackState::kTracking;
+  out.state = out.age_s > settings.coast_after_s ? TrackState::kCoasting : TrackState::kTracking;
   // Extrapolate at most max_extrapolation_s past the last sighting (and never backwards
   // further than the state's own time: the state is only valid forwards).
   const std::int64_t horizon_ns =
@@ -115,8 +115,9 @@ TrackedTarget Predict(const TargetTrack& track, const TrackerSettings& settings,
   }
   out.covariance_p_BT = P.topLeftCorner<3, 3>();
   out.position_sigma_m = std::sqrt(std::max(0.0, out.covariance_p_BT.trace()));
-  if (!out.visible) {
-    out.state = TrackState::kCoasting;
+  // A target the latest frame did not sight is a guess: handed on while its sigma allows.
+  // (Between two frames a sighted target only ages: that is latency, not a miss.)
+  if (!track.visible) {
     if (bound_sigma && out.position_sigma_m > settings.max_coast_sigma_m) {
       out.state = TrackState::kLost;
       out.p_BT = track.x.head<3>();

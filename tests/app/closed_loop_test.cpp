@@ -71,14 +71,21 @@ TEST(ClosedLoop, ATargetWhosePredictionIsNoLongerTrustedIsHandedOnAsLost) {
   track.P.setIdentity();
   track.P *= 1e-6;
   loop.Deliver(handoff, 0);
+  // Sighted in the latest frame, it only ages between frames (latency): never lost early.
+  for (std::int64_t tick = 1; tick <= 100; ++tick) {
+    loop.Tick(tick, tick * 5'000'000, 0);
+    ASSERT_NE(loop.track_state()[0], perception::TrackState::kLost) << "tick " << tick;
+  }
+  // A frame that does not sight it: the prediction is handed on only while trusted.
+  track.visible = false;
+  loop.Deliver(handoff, 100 * 5'000'000);
   bool lost = false;
-  for (std::int64_t tick = 1; tick <= 100 && !lost; ++tick) {
+  for (std::int64_t tick = 101; tick <= 200 && !lost; ++tick) {
     const std::int64_t t_ns = tick * 5'000'000;
     loop.Tick(tick, t_ns, 0);
     const perception::TrackedTarget predicted = perception::PredictTrack(track, tracking, t_ns);
     lost = loop.track_state()[0] == perception::TrackState::kLost;
-    EXPECT_EQ(lost, !predicted.visible && predicted.position_sigma_m > tracking.max_coast_sigma_m)
-        << "tick " << tick;
+    EXPECT_EQ(lost, predicted.position_sigma_m > tracking.max_coast_sigma_m) << "tick " << tick;
   }
   EXPECT_TRUE(lost) << "lost well before lost_after_s";
 }

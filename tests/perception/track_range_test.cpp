@@ -93,14 +93,16 @@ TEST(TrackRange, StepAwayPredictionsAreFlaggedAndBoundedBySigma) {
         << state;
     ASSERT_EQ(t_ns, t_state);
     ASSERT_EQ(id, id_state);
-    EXPECT_EQ(std::string(name), predicted ? "coasting" : "tracking") << state;
+    EXPECT_NE(std::string(name), "lost") << "lost targets are not written: " << state;
     if (predicted) {
       EXPECT_LE(sigma, TrackerSettings{}.max_coast_sigma_m) << state;
     }
     for (const datasets::TargetPoint& p : reader.TruthAt(t_ns)) {
       if (p.id != id) continue;
       const double error = (p.p_BT - Eigen::Vector3d(x, y, z)).norm();
-      if (error > 0.05) EXPECT_EQ(predicted, 1) << "a row " << error << " m off must be flagged: " << state;
+      if (error > 0.05) {
+        EXPECT_EQ(predicted, 1) << "a row " << error << " m off must be flagged: " << state;
+      }
     }
     ++n;
   }

@@ -138,8 +138,8 @@ TEST(Tracker, UnseenTargetCoastsThenIsLostAndHeld) {
   const Eigen::Vector3d p_last = p0 + v * (last * 1e-9);
   tracker.Update(t, {});  // nothing seen
   EXPECT_FALSE(tracker.Predict(0, t).visible);
-  EXPECT_EQ(tracker.Predict(0, last + 50'000'000).state, TrackState::kCoasting)
-      << "unseen in the latest frame: a prediction, not a measurement";
+  EXPECT_EQ(tracker.Predict(0, last + 100'000'000).state, TrackState::kTracking);
+  EXPECT_FALSE(tracker.Predict(0, last + 100'000'000).visible) << "unseen: a prediction";
   EXPECT_EQ(tracker.Predict(0, last + 200'000'000).state, TrackState::kCoasting);
   // Extrapolation stops at max_extrapolation_s past the last sighting.
   const TrackedTarget coasting = tracker.Predict(0, last + 500'000'000);
@@ -178,7 +178,7 @@ TEST(Tracker, UnseenTargetIsLostOnceItsPositionSigmaExceedsTheBound) {
       EXPECT_LT((target.p_BT - (p0 + v * (last * 1e-9))).norm(), 1e-3) << "held at the last sighting";
       break;
     }
-    EXPECT_EQ(target.state, TrackState::kCoasting) << "age " << age;
+    EXPECT_NE(target.state, TrackState::kLost) << "age " << age;
     EXPECT_FALSE(target.visible);
     EXPECT_GT(target.position_sigma_m, previous_sigma) << "the covariance grows; age " << age;
     EXPECT_LE(target.position_sigma_m, settings.max_coast_sigma_m);

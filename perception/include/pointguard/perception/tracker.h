@@ -5,11 +5,10 @@
 //
 // State per target: p_BT, v_BT in B; white-acceleration process noise. A sighting enters
 // with its own covariance (from the stereo fit), floored. States, by the age since the last
-// accepted sighting: tracking (age <= coast_after_s and sighted in the latest frame),
-// coasting (predicted: unseen, extrapolated, while the prediction's position sigma stays
-// within max_coast_sigma_m and its age within lost_after_s), lost (the consumer applies
-// lost_policy). A prediction is never handed on once its covariance says it may be
-// centimetres off.
+// accepted sighting: tracking (age <= coast_after_s), coasting (extrapolated, up to
+// lost_after_s), lost (the consumer applies lost_policy). A target the latest frame did not
+// sight is a prediction (visible false) and is lost as soon as its position sigma exceeds
+// max_coast_sigma_m: a guess centimetres off is never handed on as a target.
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -43,8 +42,8 @@ struct TrackerSettings {
   int reacquire_after_rejections = 3; // consecutive gated-out sightings restart the filter
   double coast_after_s = 0.15;        // older than this: coasting [s]
   double lost_after_s = 0.6;          // older than this: lost [s]
-  // An unseen target whose predicted position sigma (sqrt of the trace of its covariance)
-  // exceeds this is lost [m]. With the default acceleration noise one missed 10 Hz frame
+  // A target unseen in the latest frame whose predicted position sigma (sqrt of the trace of
+  // its covariance) exceeds this is lost [m]. With the default acceleration noise one missed 10 Hz frame
   // already exceeds it: the constant-velocity guess of a hand-held target is not trusted.
   double max_coast_sigma_m = 0.05;
   // Two consecutive gated-out sightings this close to each other [m] restart the filter at
@@ -74,8 +73,9 @@ struct TargetTrack {
 // A target as the consumer sees it at `stamp_ns`.
 // Invariant: state == kLost  =>  v_BT == 0 and p_BT is the estimate at the last sighting
 // (or zero when never seen, with age_s infinite); otherwise p_BT/v_BT are the filter's
-// estimate extrapolated to min(stamp_ns, last sighting + max_extrapolation_s), and
-// state == kCoasting  <=>  !visible (a prediction, position_sigma_m <= max_coast_sigma_m).
+// estimate extrapolated to min(stamp_ns, last sighting + max_extrapolation_s) with its
+// covariance propagated to stamp_ns; a target unseen in the latest frame that is not lost
+// has position_sigma_m <= max_coast_sigma_m.
 struct TrackedTarget {
   int id = 0;
   datasets::Hand hand = datasets::Hand::kRight;
