@@ -81,16 +81,17 @@ TEST(TrackAcceptance, CleanImagesWithinTwoPermilleOfDepthAndEveryVisibleFrameDet
   EXPECT_TRUE(json.at("processing_ms").contains("p99"));
 }
 
-// On `random_walk` target 0 passes behind the robot's hand for half a second: the frames in
-// which it is unseen are coasting predictions, judged apart from the measurement accuracy.
+// On `random_walk` target 0 passes behind the robot's hand for half a second: in the frames in
+// which it is unseen it is a prediction, lost (and not written) once the prediction's sigma
+// exceeds the tracker's bound, never a sighted row.
 TEST(TrackAcceptance, MildNoiseAndBlurWithinTwoPermilleOfDepth) {
   ScratchDir dir;
   const auto dataset = Generate(dir / "walk", "random_walk", 2.0, 2.0, 0.5, 3);
   const TrackSummary summary = Track(dataset, dir / "out");
   ExpectAccurate(summary, 0.002);
   const TargetTrackSummary& hidden = summary.targets[0];
-  EXPECT_GT(hidden.coasting_rows, 0u) << "target 0 is hidden behind the hand for a while";
-  EXPECT_TRUE(hidden.coasting_rmse_m.has_value());
+  EXPECT_GT(hidden.lost_frames, 0u) << "target 0 is hidden behind the hand for a while";
+  EXPECT_EQ(hidden.unflagged_far_rows, 0u);
   EXPECT_LE(hidden.rows - hidden.coasting_rows, hidden.triangulated)
       << "a sighted row has a triangulated sighting";
 }
