@@ -1,4 +1,5 @@
-# Test suites mirror the source tree: tests/<folder>/ tests <folder>/.
+# Test suites mirror the source tree: tests/<folder>/ tests <folder>/ and links only that
+# folder's library (and what it depends on), so a test that reaches up a layer does not build.
 find_package(GTest REQUIRED)
 find_package(fcl QUIET)  # differential tests and benchmarks against FCL
 include(GoogleTest)
@@ -9,10 +10,14 @@ set(POINTGUARD_TEST_ENV
   "CYCLONEDDS_URI=${POINTGUARD_DDS_LOOPBACK_URI}"
   "POINTGUARD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
-# pointguard_add_gtest(NAME SOURCES a.cpp b.cpp LIBS pointguard::control [LABELS x])
-# One ctest entry per TEST(); binaries land in build/bin/tests.
+# pointguard_add_gtest(NAME SOURCES a.cpp b.cpp LIBS pointguard::control [LABELS x] [ALLOCATION_COUNTER])
+# One ctest entry per TEST(); binaries land in build/bin/tests. ALLOCATION_COUNTER compiles in
+# support/allocation_counter.cpp (it interposes malloc for the whole binary).
 function(pointguard_add_gtest name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "ALLOCATION_COUNTER" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(ARG_ALLOCATION_COUNTER)
+    list(APPEND ARG_SOURCES ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main pointguard::warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # "support/scratch_dir.h"
@@ -28,6 +33,13 @@ function(pointguard_add_gtest name)
                ENVIRONMENT_MODIFICATION "POINTGUARD_SOURCE_DIR=set:${PROJECT_SOURCE_DIR}"
                LABELS "${ARG_LABELS}")
 endfunction()
+
+# The repository's robot model files for the suites below robot_sim (support/robot_files.h).
+# robot_sim's loader is linked privately: a control test sees control's headers only.
+add_library(pointguard_test_robot_files STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/robot_files.cpp)
+target_include_directories(pointguard_test_robot_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pointguard_test_robot_files PUBLIC pointguard::control PRIVATE pointguard::robot_sim pointguard::warnings)
+target_compile_definitions(pointguard_test_robot_files PRIVATE POINTGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # pointguard_add_benchmark(NAME SOURCES a.cpp LIBS ...): build/bin/bench/bench_NAME, run by `make bench`.
 function(pointguard_add_benchmark name)
@@ -57,7 +69,7 @@ function(pointguard_add_cli_test name)
   endif()
 endfunction()
 
-set(POINTGUARD_TEST_FOLDERS control calibration datasets perception robot_sim app regression)
+set(POINTGUARD_TEST_FOLDERS control calibration datasets perception robot_sim runtime app regression)
 if(POINTGUARD_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   list(APPEND POINTGUARD_TEST_FOLDERS bench)

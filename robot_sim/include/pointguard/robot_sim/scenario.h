@@ -18,6 +18,7 @@
 
 #include "pointguard/control/controller.h"
 #include "pointguard/control/robot_model.h"
+#include "pointguard/robot_sim/control_loop.h"
 #include "pointguard/robot_sim/kinematic_sim.h"
 #include "pointguard/robot_sim/walking.h"
 
@@ -59,22 +60,11 @@ struct TickRecord {
   double object_distance_m = 0.0; // held object to its pairs (+inf without an object)
 };
 
-// Invariant: ticks == number of Tick() calls that returned true.
-struct ScenarioMetrics {
-  std::int64_t ticks = 0;
-  double min_distance_m = 0.0;          // over every tick, the closest evaluated pair
-  std::int64_t penetrations = 0;        // ticks with d < 0
-  std::int64_t nan_count = 0;           // ticks whose qdot or q had a non-finite entry
-  std::int64_t joint_limit_violations = 0;  // simulator position + velocity clamps
-  std::int64_t position_clamps = 0;
-  std::int64_t velocity_clamps = 0;
-  std::int64_t invalid_steps = 0;       // Step() statuses other than ok
-  std::int64_t pair_switches = 0;       // ticks where the closest pair changed while d < d_safe
+// The control loop's metrics (min_distance_m over every evaluated pair, virtual segments
+// included; min_gaze_clearance_m the arms against the lines of sight) and the per-tick series
+// of a scenario. Invariant: ticks == number of Tick() calls that returned true.
+struct ScenarioMetrics : LoopMetrics {
   std::array<double, 2> final_error_m{};  // |hand tip - goal| at the end, right and left
-  double min_gaze_clearance_m = 0.0;    // arms vs gaze lines while they matter
-  double min_object_distance_m = 0.0;
-  double peak_joint_acceleration = 0.0; // rad/s^2, max over joints and ticks
-  double peak_joint_jerk = 0.0;         // rad/s^3
   std::vector<double> step_times_us;    // one per tick
   std::vector<double> joint_acceleration;  // rad/s^2, per tick: max over joints of |qddot|
   std::vector<double> joint_jerk;          // rad/s^3, per tick: max over joints
@@ -101,29 +91,22 @@ class ScenarioRun {
   void RunToEnd() { while (Tick()) {} }
 
   const ScenarioSpec& spec() const { return spec_; }
-  const control::Controller& controller() const { return controller_; }
-  const control::StepResult& result() const { return controller_.result(); }
-  const KinematicSim& sim() const { return sim_; }
+  const control::Controller& controller() const { return loop_.controller(); }
+  const control::StepResult& result() const { return loop_.result(); }
+  const KinematicSim& sim() const { return loop_.sim(); }
   const TickRecord& record() const { return record_; }
   const ScenarioMetrics& metrics() const { return metrics_; }
   std::int64_t total_ticks() const { return total_ticks_; }
-  double time() const { return static_cast<double>(sim_.tick()) * sim_.dt(); }
+  double time() const { return static_cast<double>(loop_.sim().tick()) * loop_.sim().dt(); }
   // The q the controller saw in the last tick (before integration).
-  const Eigen::VectorXd& q_stepped() const { return q_stepped_; }
+  const Eigen::VectorXd& q_stepped() const { return loop_.q_stepped(); }
 
  private:
-  const control::RobotModel& model_;
   ScenarioSpec spec_;
-  control::Controller controller_;
-  KinematicSim sim_;
-  std::optional<WalkingPattern> walking_;
+  control::ControllerConfig config_;  // with the spec's gains
+  ControlLoop loop_;
   size_t next_event_ = 0;
   std::int64_t total_ticks_ = 0;
-  Eigen::VectorXd q_stepped_;
-  Eigen::VectorXd qdot_prev_, acc_prev_;
-  int prev_a_ = -1, prev_b_ = -1;
-  std::vector<int> arm_segments_;
-  std::vector<control::SegmentPair> object_pairs_;
   TickRecord record_;
   ScenarioMetrics metrics_;
 };

@@ -1,0 +1,20 @@
+#include "support/robot_files.h"
+
+#include "pointguard/robot_sim/robot_model_file.h"
+
+namespace pointguard::testing {
+
+std::string RobotModelPath(const std::string& name) {
+  return std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/" + name + ".yaml";
+}
+
+control::RobotDescription LoadRobotDescriptionFile(const std::string& path) { return robot_sim::LoadRobotDescription(path); }
+
+control::RobotModel LoadRobotModelFile(const std::string& path) { return robot_sim::LoadRobotModel(path); }
+
+const control::RobotModel& Humanoid() {
+  static const control::RobotModel model = LoadRobotModelFile(RobotModelPath("humanoid"));
+  return model;
+}
+
+}  // namespace pointguard::testing
