@@ -1,12 +1,21 @@
-# app/: the `pointguard` CLI and its runtime (clocks, loop, threads, DDS bridge, recorder,
-# plots and videos). pointguard::app is the library; the binary adds one file per subcommand.
+# app/: the `pointguard` CLI (DDS bridge, recorder, pipeline, plots and videos). pointguard::app
+# is the library; the binary adds one file per subcommand.
+
+# app/runtime/: pointguard::runtime, the infrastructure under the app (clocks, periodic loop and
+# thread, lock-free SPSC queue, lockstep scheduler, stop signal). It depends on nothing of
+# pointguard, so its tests and benchmarks link it alone.
+file(GLOB POINTGUARD_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/src/*.cpp)
+add_library(pointguard_runtime STATIC ${POINTGUARD_RUNTIME_SOURCES})
+add_library(pointguard::runtime ALIAS pointguard_runtime)
+target_include_directories(pointguard_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runtime/include)
+target_link_libraries(pointguard_runtime PUBLIC Threads::Threads PRIVATE pointguard::warnings)
 
 file(GLOB_RECURSE POINTGUARD_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(pointguard_app STATIC ${POINTGUARD_APP_SOURCES})
 add_library(pointguard::app ALIAS pointguard_app)
 target_include_directories(pointguard_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pointguard_app
-  PUBLIC CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC pointguard::runtime CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE pointguard::warnings PkgConfig::libdeflate)  # libdeflate: the plots' PNG encoder
 foreach(lib control calibration datasets perception robot_sim)
   if(TARGET pointguard::${lib})

@@ -1,2 +1,4 @@
 # robot_sim/: kinematic humanoid simulator, walking pattern, scenarios, synthetic stereo renderer, robot model files.
-pointguard_add_library(robot_sim DEPENDS pointguard::control pointguard::calibration ${OpenCV_LIBS} yaml-cpp)
+# datasets: the renderer reports what each camera sees of a tag in the dataset's own terms
+# (datasets::Visibility), the truth `generate` writes.
+pointguard_add_library(robot_sim DEPENDS pointguard::control pointguard::calibration pointguard::datasets ${OpenCV_LIBS} yaml-cpp)

@@ -82,7 +82,7 @@ const bool kRegistered = pointguard::app::RegisterCommand(
       return [opts] {
         using namespace pointguard::app;
         for (const auto& target : opts->targets) opts->node.gate.targets.push_back(ParseTarget(target));
-        opts->node.lost_policy = pointguard::perception::ParseLostTargetPolicy(opts->lost_policy);
+        opts->node.lost_policy = pointguard::app::ParseLostTargetPolicy(opts->lost_policy);
         opts->node.occlusion_avoidance = opts->occlusion == "on";
         if (opts->no_realtime) opts->node.realtime.fifo = opts->node.realtime.lock_memory = false;
         opts->node.config = opts->dds.Config();

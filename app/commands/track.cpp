@@ -6,6 +6,7 @@
 #include <string>
 
 #include "pointguard/app/command.h"
+#include "pointguard/app/pipeline/lost_target.h"
 #include "pointguard/app/progress_bar.h"
 #include "pointguard/perception/track_run.h"
 
@@ -21,7 +22,8 @@ struct TrackCommandOptions {
 
 int RunTrackCommand(TrackCommandOptions& options) {
   namespace perception = pointguard::perception;
-  options.run.settings.tracking.lost_policy = perception::ParseLostTargetPolicy(options.lost_policy);
+  // Checked, as `run` and control-node check it; tracking alone has no goals to apply it to.
+  pointguard::app::ParseLostTargetPolicy(options.lost_policy);
   if (options.full_frame) options.run.settings.roi_tracking = false;
   std::optional<pointguard::app::ProgressBar> bar;
   const perception::TrackSummary summary = perception::RunTrack(

@@ -38,16 +38,6 @@ std::string_view TrackStateName(TrackState state) {
   return "unknown";
 }
 
-std::string_view LostTargetPolicyName(LostTargetPolicy policy) {
-  return policy == LostTargetPolicy::kHoldLast ? "hold_last" : "return_to_rest";
-}
-
-LostTargetPolicy ParseLostTargetPolicy(std::string_view name) {
-  if (name == "hold_last") return LostTargetPolicy::kHoldLast;
-  if (name == "return_to_rest") return LostTargetPolicy::kReturnToRest;
-  throw std::invalid_argument("lost target policy: '" + std::string(name) +
-                              "' is neither hold_last nor return_to_rest");
-}
 
 void ValidateTrackerSettings(const TrackerSettings& s) {
   auto fail = [](const std::string& field, double value, const std::string& rule) {
@@ -69,7 +59,6 @@ TrackedTarget PredictTrack(const TargetTrack& track, const TrackerSettings& sett
   out.id = track.id;
   out.hand = track.hand;
   out.stamp_ns = t_ns;
-  out.lost_policy = settings.lost_policy;
   if (!track.initialized) {
     out.state = TrackState::kLost;
     out.age_s = std::numeric_limits<double>::infinity();

@@ -611,7 +611,7 @@ struct StereoRenderer::Impl {
         }
       }
       if (!in_view) {
-        target.visibility = TargetVisibility::kOutOfView;
+        target.visibility = datasets::Visibility::kOutOfView;
         target.visible_fraction = 0;
         continue;
       }
@@ -621,8 +621,8 @@ struct StereoRenderer::Impl {
                                      ? static_cast<double>(square_behind_occluder[i]) / static_cast<double>(square_total[i])
                                      : 0;
       target.visibility = square_visible[i] == square_total[i] && square_total[i] > 0
-                              ? TargetVisibility::kVisible
-                              : TargetVisibility::kOccluded;
+                              ? datasets::Visibility::kVisible
+                              : datasets::Visibility::kOccluded;
     }
 
     return view;

@@ -1,7 +1,8 @@
-# Unit, property and golden tests of app/: every *_test.cpp here goes into one binary.
+# Unit, property and golden tests of app/, and the tests that need several layers at once
+# (perception on robot_sim's rendered images, generate's round trips): one binary.
 file(GLOB POINTGUARD_APP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 if(POINTGUARD_APP_TESTS)
-  pointguard_add_gtest(app_tests SOURCES ${POINTGUARD_APP_TESTS} LIBS pointguard::app GTest::gmock)
+  pointguard_add_gtest(app_tests SOURCES ${POINTGUARD_APP_TESTS} LIBS pointguard::app GTest::gmock ALLOCATION_COUNTER)
 endif()
 
 # DDS: the monitor subscribes on loopback for a bounded time and prints its final report.

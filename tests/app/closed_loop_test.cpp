@@ -18,7 +18,7 @@ TEST(ClosedLoop, TheGoalFollowsTheTracksPredictionAtEveryTickUntilTheHorizon) {
       robot_sim::LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
   const control::ControllerConfig config = control::ControllerConfig::FromModel(model);
   const perception::TrackerSettings tracking;
-  ClosedLoop loop(model, config, tracking, model.rest_configuration(), false, std::nullopt);
+  ClosedLoop loop(model, config, tracking, LostTargetPolicy::kHoldLast, model.rest_configuration(), false, std::nullopt);
 
   const Vector3d p0(0.30, -0.20, 0.90), v(0.0, 0.10, -0.05);  // m, m/s, in F = W
   TargetHandoff handoff;

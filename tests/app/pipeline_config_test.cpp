@@ -36,7 +36,7 @@ sim: {duration_s: 3, seed: 4, walk: true, occlusion_avoidance: off}
   EXPECT_FALSE(config.controller.safety_filter);
   EXPECT_DOUBLE_EQ(config.perception_latency_s, 0.08);
   EXPECT_EQ(config.perception_rate_hz, 15.0);
-  EXPECT_EQ(config.perception.tracking.lost_policy, perception::LostTargetPolicy::kReturnToRest);
+  EXPECT_EQ(config.lost_policy, LostTargetPolicy::kReturnToRest);
   EXPECT_FALSE(config.perception.roi_tracking);
   EXPECT_EQ(config.perception.tracking.lost_after_s, 0.8);
   EXPECT_FALSE(config.dds.enabled);

@@ -91,12 +91,12 @@ TEST(Pointing, OnlyTheRobotsPrimitivesCountAsHidingATarget) {
   scene.targets.push_back({1, at(0, 1.2)});
   scene.targets.push_back({2, at(0.03, 0.7)});  // a nearer card over most of the first
   const robot_sim::TargetView behind_card = renderer.Render(scene, 0).left.targets[0];
-  EXPECT_EQ(behind_card.visibility, robot_sim::TargetVisibility::kOccluded);
+  EXPECT_EQ(behind_card.visibility, datasets::Visibility::kOccluded);
   EXPECT_EQ(behind_card.occluder_fraction, 0.0) << "a card is the world, not the robot";
   scene.targets.pop_back();
   scene.occluders.push_back({Eigen::Vector3d(-0.05, 0, 0.6), Eigen::Vector3d(0.05, 0, 0.6), 0.01, 0.8});
   const robot_sim::TargetView behind_arm = renderer.Render(scene, 0).left.targets[0];
-  EXPECT_EQ(behind_arm.visibility, robot_sim::TargetVisibility::kOccluded);
+  EXPECT_EQ(behind_arm.visibility, datasets::Visibility::kOccluded);
   EXPECT_GT(behind_arm.occluder_fraction, 0.1);
   EXPECT_NEAR(behind_arm.occluder_fraction, 1.0 - behind_arm.visible_fraction, 1e-12)
       << "with only the robot in front, every hidden pixel is the robot's";

@@ -18,7 +18,7 @@
 #include "pointguard/app/record/log_row.h"
 #include "pointguard/app/record/summary.h"
 #include "pointguard/app/record/video_writer.h"
-#include "runtime_alloc_counter.h"
+#include "support/allocation_counter.h"
 #include "support/scratch_dir.h"
 
 namespace pointguard::app {
@@ -145,7 +145,7 @@ TEST(ThreadedCsvLogWriter, WritesTheSameBytesAsTheSynchronousWriter) {
   std::int64_t allocations = 0;
   int written = 0;
   for (int tick = 0; tick < kRows; ++tick) {
-    const std::int64_t before = testing::ThreadAllocations();
+    const std::int64_t before = ::pointguard::testing::ThreadAllocations();
     LogRow* row = threaded.BeginRow();
     if (row == nullptr) {  // queue full: give the writer time (a control thread would drop)
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -154,7 +154,7 @@ TEST(ThreadedCsvLogWriter, WritesTheSameBytesAsTheSynchronousWriter) {
     }
     fill(row, tick);
     threaded.CommitRow();
-    allocations += testing::ThreadAllocations() - before;
+    allocations += ::pointguard::testing::ThreadAllocations() - before;
     ++written;
   }
   threaded.Close();

@@ -3,11 +3,9 @@
 // Step allocates nothing.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <random>
 
 #include "pointguard/control/blending.h"
@@ -15,24 +13,8 @@
 #include "pointguard/control/pseudo_inverse.h"
 #include "pointguard/control/safety_filter.h"
 #include "pointguard/control/target_trajectory.h"
-#include "pointguard/robot_sim/robot_model_file.h"
-
-// Counts every heap allocation of this test binary (the replaceable global operator new), so
-// that a test can prove a code path allocates nothing, independently of Eigen's own guard.
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "support/allocation_counter.h"
+#include "support/robot_files.h"
 
 namespace pointguard::control {
 namespace {
@@ -40,11 +22,7 @@ namespace {
 using Eigen::Vector3d;
 using Eigen::VectorXd;
 
-const RobotModel& Humanoid() {
-  static const RobotModel model =
-      robot_sim::LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
-  return model;
-}
+using ::pointguard::testing::Humanoid;
 
 // Integrates the controller for `seconds`, enforcing nothing: the controller must do it.
 VectorXd RunFor(Controller& controller, VectorXd q, double seconds) {
@@ -329,7 +307,8 @@ TEST(Controller, GazeTurnsTheCameraTowardsThePoint) {
 }
 
 TEST(Controller, ConfigFromModelRejectsUnknownGains) {
-  RobotDescription description = robot_sim::LoadRobotDescription(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
+  RobotDescription description =
+      ::pointguard::testing::LoadRobotDescriptionFile(::pointguard::testing::RobotModelPath("humanoid"));
   description.parameters.gains["no_such_gain"] = 1.0;
   const RobotModel model(description);
   EXPECT_THROW(ControllerConfig::FromModel(model), ModelError);
@@ -395,8 +374,8 @@ TEST(Controller, GazeCapsulesStartAtTheHeadCameraOrAtAPointFixedInB) {
   EXPECT_LT((controller.world().WorldPrimitives(capsule)[0].a - head_camera).norm(), 1e-12);
 }
 
-// Proves the 200 Hz path allocates nothing: Eigen's guard (EIGEN_RUNTIME_NO_MALLOC) and a
-// count of every operator new, across both modes, virtual segments, targets and switches.
+// Proves the 200 Hz path allocates nothing (Eigen's guard and a count of every heap
+// allocation), across both modes, virtual segments, targets and switches.
 TEST(ControllerAllocation, StepAndRunTimeSettersAllocateNothing) {
   const RobotModel& model = Humanoid();
   for (const AvoidanceMode mode : {AvoidanceMode::kPaper, AvoidanceMode::kMultiPair}) {
@@ -407,8 +386,7 @@ TEST(ControllerAllocation, StepAndRunTimeSettersAllocateNothing) {
     VectorXd q_next = q;
     const Capsule object{Vector3d(0, -0.1, -0.12), Vector3d(0, 0.1, -0.12), 0.03};
     controller.Step(q);  // warm-up outside the guard (nothing lazy is expected, but be fair)
-    const long before = g_allocations.load();
-    Eigen::internal::set_is_malloc_allowed(false);
+    ::pointguard::testing::AllocationCounter counter;
     controller.SetGazeCapsulesEnabled(true);
     controller.AttachObject(Hand::kRight, object);
     controller.SetTarget(Hand::kRight, Vector3d(0.25, 0.10, 0.80));  // across the body
@@ -428,8 +406,7 @@ TEST(ControllerAllocation, StepAndRunTimeSettersAllocateNothing) {
       q_next.noalias() = q + 0.005 * r.qdot;
       q.swap(q_next);
     }
-    Eigen::internal::set_is_malloc_allowed(true);
-    EXPECT_EQ(g_allocations.load() - before, 0) << "Step() allocated in mode " << AvoidanceModeName(mode);
+    EXPECT_EQ(counter.Stop(), 0) << "Step() allocated in mode " << AvoidanceModeName(mode);
     EXPECT_GT(near_ticks, 0) << "the run must exercise collision avoidance, not only the green zone";
     EXPECT_GT(contact_ticks, 0) << "the goal inside the body must exercise the contact goal";
   }

@@ -4,15 +4,11 @@
 #include <random>
 
 #include "pointguard/control/robot_model.h"
-#include "pointguard/robot_sim/robot_model_file.h"
+#include "support/robot_files.h"
 
 namespace pointguard::control::testing {
 
-inline const RobotModel& Humanoid() {
-  static const RobotModel model =
-      robot_sim::LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
-  return model;
-}
+inline const RobotModel& Humanoid() { return ::pointguard::testing::Humanoid(); }
 
 // Uniform in [lower, upper] for every joint.
 inline Eigen::VectorXd RandomConfiguration(const RobotModel& model, std::mt19937_64& rng) {

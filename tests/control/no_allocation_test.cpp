@@ -1,8 +1,6 @@
 // The 200 Hz step allocates nothing after set-up: forward kinematics, every Jacobian, the
-// distances and the collision world's run-time calls. The binary counts heap allocations by
-// interposing malloc, calloc and realloc (operator new, Eigen and the C library all end up
-// there), armed only around the code under test; Eigen's own guard is switched on as well,
-// which asserts in builds with assertions.
+// distances and the collision world's run-time calls, counted by support/allocation_counter.h
+// around the code under test, with Eigen's own guard switched on as well.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -12,35 +10,7 @@
 #include "pointguard/control/collision_world.h"
 #include "pointguard/control/distance.h"
 #include "pointguard/control/kinematics.h"
-
-extern "C" {
-void* __libc_malloc(size_t size);
-void* __libc_calloc(size_t count, size_t size);
-void* __libc_realloc(void* pointer, size_t size);
-}
-
-namespace {
-thread_local bool g_armed = false;
-thread_local long g_allocations = 0;
-void CountIfArmed() {
-  if (g_armed) ++g_allocations;
-}
-}  // namespace
-
-extern "C" {
-void* malloc(size_t size) noexcept {
-  CountIfArmed();
-  return __libc_malloc(size);
-}
-void* calloc(size_t count, size_t size) noexcept {
-  CountIfArmed();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, size_t size) noexcept {
-  CountIfArmed();
-  return __libc_realloc(pointer, size);
-}
-}
+#include "support/allocation_counter.h"
 
 namespace pointguard::control {
 namespace {
@@ -48,27 +18,12 @@ namespace {
 using Eigen::Vector3d;
 using Eigen::VectorXd;
 
-// Counts the heap allocations made while it is alive; with `eigen_guard`, Eigen's runtime
-// malloc guard is engaged too.
-class AllocationCounter {
- public:
-  explicit AllocationCounter(bool eigen_guard = true) {
-    g_allocations = 0;
-    g_armed = true;
-    Eigen::internal::set_is_malloc_allowed(!eigen_guard);
-  }
-  ~AllocationCounter() { Stop(); }
-  long Stop() {
-    Eigen::internal::set_is_malloc_allowed(true);
-    g_armed = false;
-    return g_allocations;
-  }
-};
+using ::pointguard::testing::AllocationCounter;
 
 TEST(NoAllocation, CounterSeesAnAllocation) {
   AllocationCounter counter;
   auto* volatile p = new std::vector<int>(100);
-  const long count = counter.Stop();
+  const std::int64_t count = counter.Stop();
   delete p;
   EXPECT_GE(count, 2) << "the counter must see operator new (the vector and its buffer)";
 }
@@ -76,7 +31,7 @@ TEST(NoAllocation, CounterSeesAnAllocation) {
 TEST(NoAllocation, CounterSeesAnEigenAllocation) {
   AllocationCounter counter(/*eigen_guard=*/false);
   Eigen::VectorXd v = Eigen::VectorXd::Ones(100);
-  const long count = counter.Stop();
+  const std::int64_t count = counter.Stop();
   EXPECT_EQ(v.sum(), 100.0);
   EXPECT_GE(count, 1) << "the counter must see Eigen's heap allocations";
 }

@@ -1,7 +1,7 @@
 # Unit, property and golden tests of datasets/: every *_test.cpp here goes into one binary.
 file(GLOB POINTGUARD_DATASETS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 if(POINTGUARD_DATASETS_TESTS)
-  pointguard_add_gtest(datasets_tests SOURCES ${POINTGUARD_DATASETS_TESTS} LIBS pointguard::app GTest::gmock)
+  pointguard_add_gtest(datasets_tests SOURCES ${POINTGUARD_DATASETS_TESTS} LIBS pointguard::datasets GTest::gmock)
 endif()
 # `pointguard generate`: its help names every scenario; a tiny run writes and reports frames;
 # an unknown scenario is a usage error.

@@ -145,7 +145,6 @@ TEST(Tracker, UnseenTargetCoastsThenIsLostAndHeld) {
   EXPECT_EQ(lost.state, TrackState::kLost);
   EXPECT_EQ(lost.v_BT, Eigen::Vector3d::Zero()) << "a lost target is held, not extrapolated";
   EXPECT_LT((lost.p_BT - p_last).norm(), 1e-3);
-  EXPECT_EQ(lost.lost_policy, LostTargetPolicy::kHoldLast) << "hold_last is the documented default";
   EXPECT_NEAR(lost.age_s, 0.7, 1e-12);
 }
 
@@ -180,16 +179,7 @@ TEST(Tracker, OlderFrameIsRejectedAsOutOfOrder) {
   EXPECT_EQ(tracker.tracks()[0].sightings, 1u) << "the out-of-order frames changed nothing";
 }
 
-TEST(Tracker, LostPolicyNamesRoundTripAndBadOnesAreNamed) {
-  for (const LostTargetPolicy p : {LostTargetPolicy::kHoldLast, LostTargetPolicy::kReturnToRest}) {
-    EXPECT_EQ(ParseLostTargetPolicy(LostTargetPolicyName(p)), p);
-  }
-  try {
-    ParseLostTargetPolicy("wave");
-    FAIL() << "expected 'wave' to be rejected";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("wave"), std::string::npos);
-  }
+TEST(Tracker, LostAfterBelowCoastAfterIsRejected) {
   TrackerSettings bad;
   bad.lost_after_s = 0.1;  // below coast_after_s
   EXPECT_THROW(Tracker(TwoTargets(), bad), std::invalid_argument);

@@ -48,7 +48,7 @@ TEST(StereoRenderer, CornersAreProjectionsInAprilTagOrder) {
   scene.targets.push_back({3, At({0.02, -0.01, 0.6})});
   const StereoView view = renderer.Render(scene, 0);
   const TargetView& left = view.left.targets[0];
-  ASSERT_EQ(left.visibility, TargetVisibility::kVisible);
+  ASSERT_EQ(left.visibility, datasets::Visibility::kVisible);
   EXPECT_EQ(left.visible_fraction, 1.0);
   const std::array<Vector3d, 4> corners = TagCorners(0.08);
   for (std::size_t k = 0; k < 4; ++k) {
@@ -104,7 +104,7 @@ TEST(StereoRenderer, OccluderInFrontHidesTheTagAndOneBehindDoesNot) {
   const double radius = 0.01;
   scene.occluders.push_back({Vector3d(0, 0, 0.5), Vector3d(0, 0, 0.5), radius, 0.8});
   const StereoView hidden = renderer.Render(scene, 0);
-  EXPECT_EQ(hidden.left.targets[0].visibility, TargetVisibility::kOccluded);
+  EXPECT_EQ(hidden.left.targets[0].visibility, datasets::Visibility::kOccluded);
   const double r_px = kF * radius / std::sqrt(0.25 - radius * radius);
   const double square_px = kF * 0.08;
   EXPECT_NEAR(hidden.left.targets[0].visible_fraction,
@@ -114,7 +114,7 @@ TEST(StereoRenderer, OccluderInFrontHidesTheTagAndOneBehindDoesNot) {
   // Behind the tag it is hidden by the card: the image and the truth are the clear ones.
   scene.occluders[0].p_BA = scene.occluders[0].p_BB = Vector3d(0, 0, 1.5);
   const StereoView behind = renderer.Render(scene, 0);
-  EXPECT_EQ(behind.left.targets[0].visibility, TargetVisibility::kVisible);
+  EXPECT_EQ(behind.left.targets[0].visibility, datasets::Visibility::kVisible);
   EXPECT_EQ(behind.left.targets[0].visible_fraction, 1.0);
   EXPECT_EQ(cv::norm(behind.left.image, clear, cv::NORM_INF), 0);
 }
@@ -125,9 +125,9 @@ TEST(StereoRenderer, NearerTagOccludesFartherTag) {
   scene.targets.push_back({1, At({0, 0, 1.2})});
   scene.targets.push_back({2, At({0.01, 0, 0.7})});
   const StereoView view = renderer.Render(scene, 0);
-  EXPECT_EQ(view.left.targets[0].visibility, TargetVisibility::kOccluded);
+  EXPECT_EQ(view.left.targets[0].visibility, datasets::Visibility::kOccluded);
   EXPECT_LT(view.left.targets[0].visible_fraction, 0.05);
-  EXPECT_EQ(view.left.targets[1].visibility, TargetVisibility::kVisible);
+  EXPECT_EQ(view.left.targets[1].visibility, datasets::Visibility::kVisible);
 }
 
 TEST(StereoRenderer, CapsuleCrossingTheCameraPlaneIsDrawn) {
@@ -155,7 +155,7 @@ TEST(StereoRenderer, TargetsBehindOutsideOrFacingAwayAreOutOfView) {
                                                    .toRotationMatrix())});  // back to the camera
   const StereoView view = renderer.Render(scene, 0);
   for (const TargetView& target : view.left.targets) {
-    EXPECT_EQ(target.visibility, TargetVisibility::kOutOfView) << "tag " << target.id;
+    EXPECT_EQ(target.visibility, datasets::Visibility::kOutOfView) << "tag " << target.id;
     EXPECT_EQ(target.visible_fraction, 0);
   }
   EXPECT_TRUE(std::isnan(view.left.targets[0].corners_px[0].x())) << "no pixel behind the camera";

@@ -96,7 +96,7 @@ TEST(RendererProjection, AprilTagCornersAgreeWithGroundTruthWithinAThirdOfAPixel
     const StereoView view = renderer.Render(scene, static_cast<std::uint64_t>(f));
     for (const CameraView* camera : {&view.left, &view.right}) {
       const TargetView& truth = camera->targets[0];
-      if (truth.visibility != TargetVisibility::kVisible) continue;
+      if (truth.visibility != datasets::Visibility::kVisible) continue;
       ++expected;
       for (const Detection& d : detector.Detect(camera->image)) {
         ASSERT_EQ(d.id, truth.id) << "frame " << f << ": a tag that is not in the scene";

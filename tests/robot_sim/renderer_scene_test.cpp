@@ -143,12 +143,12 @@ TEST(TargetMotion, OccludedTargetPassesBehindTheRaisedHand) {
     scene.targets = {{0, X_BT[0]}, {1, X_BT[1]}};
     return renderer.Render(scene, 0).left.targets;
   };
-  EXPECT_EQ(state_at(0)[0].visibility, TargetVisibility::kVisible) << "starts clear of the hand";
+  EXPECT_EQ(state_at(0)[0].visibility, datasets::Visibility::kVisible) << "starts clear of the hand";
   const std::vector<TargetView> middle = state_at(4);
-  EXPECT_EQ(middle[0].visibility, TargetVisibility::kOccluded) << "behind the hand half-way";
+  EXPECT_EQ(middle[0].visibility, datasets::Visibility::kOccluded) << "behind the hand half-way";
   EXPECT_LT(middle[0].visible_fraction, 0.5);
-  EXPECT_EQ(middle[1].visibility, TargetVisibility::kVisible) << "the left target stays clear";
-  EXPECT_EQ(state_at(8)[0].visibility, TargetVisibility::kVisible) << "clear again at the end";
+  EXPECT_EQ(middle[1].visibility, datasets::Visibility::kVisible) << "the left target stays clear";
+  EXPECT_EQ(state_at(8)[0].visibility, datasets::Visibility::kVisible) << "clear again at the end";
 }
 
 }  // namespace

@@ -5,7 +5,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <optional>
 #include <string>
 #include <thread>
@@ -15,13 +14,14 @@
 #include "pointguard/app/pipeline/pointing.h"
 #include "pointguard/app/runtime/periodic_thread.h"
 #include "pointguard/app/runtime/stop_signal.h"
-#include "pointguard/app/spsc_queue.h"
+#include "pointguard/app/runtime/spsc_queue.h"
 #include "pointguard/control/controller.h"
 #include "pointguard/control/kinematics.h"
+#include "pointguard/robot_sim/control_loop.h"
 #include "pointguard/robot_sim/head_rig.h"
-#include "pointguard/robot_sim/kinematic_sim.h"
 #include "pointguard/robot_sim/robot_model_file.h"
 #include "pointguard/robot_sim/target_motion.h"
+#include "pointguard/app/hands.h"
 
 namespace pointguard::app::dds {
 namespace {
@@ -60,6 +60,111 @@ struct NodeEvent {
   std::size_t hand = 0;  // kLost, kResumed: 0 right, 1 left
 };
 
+// The control thread's inputs: the latest target of each hand and the Commands from DDS,
+// turned into the controller's goals. Allocation-free and non-blocking; lost and resumed
+// events go to the main thread through `events`.
+class NodeInputs {
+ public:
+  NodeInputs(const control::RobotModel& model, const control::ControllerConfig& config,
+             const LostTargetResponse& lost_response, std::int64_t max_age_ns, ControlNodeReport& report,
+             SpscQueue<NodeEvent>& events)
+      : model_(model), config_(config), lost_response_(lost_response), max_age_ns_(max_age_ns), report_(report),
+        events_(events) {}
+
+  // Takes every target and Command the subscriber has accepted since the last tick.
+  void Drain(InputSubscriber& input, control::Controller& controller) {
+    while (input.TryPopTargets(&frame_)) {
+      for (std::uint32_t i = 0; i < frame_.count; ++i) {
+        const TargetSample& target = frame_.targets[i];
+        HandInput& hand = hands_[static_cast<std::size_t>(target.hand)];  // the gate checked it
+        if (target.stamp_ns < hand.stamp_ns) continue;  // older than what we have
+        hand.has_target = true;
+        hand.p_BT = target.p_BT;
+        hand.v_BT = target.v_BT;
+        hand.stamp_ns = target.stamp_ns;
+        hand.valid_ns = target.stamp_ns + std::llround(target.stale_age * kNsPerS);
+      }
+    }
+    while (input.TryPopCommand(&command_)) Apply(command_, controller);
+  }
+
+  // Each hand's goal at now_ns: its manual target, its fresh target predicted to now, or what
+  // the lost-target policy gives it once the target is stale.
+  void UpdateGoals(std::int64_t now_ns, control::Controller& controller) {
+    // Targets come in B; the controller wants W (B as of the last step; the heel stays at rest).
+    const Eigen::Isometry3d X_WB = controller.kinematics().X_BW().inverse();
+    for (std::size_t h = 0; h < hands_.size(); ++h) {
+      HandInput& hand = hands_[h];
+      const bool fresh = hand.has_target && now_ns - hand.stamp_ns <= max_age_ns_;
+      if (hand.has_target && !fresh && !hand.lost) {
+        hand.lost = true;
+        ++report_.lost_events;
+        events_.TryPush({NodeEvent::Kind::kLost, h});
+        if (!hand.has_manual) {
+          if (const Eigen::Vector3d* goal = lost_response_.GoalWhenLost(control::kHands[h])) SetGoal(h, *goal, controller);
+        }
+      } else if (fresh && hand.lost) {
+        hand.lost = false;
+        ++report_.resumed_events;
+        events_.TryPush({NodeEvent::Kind::kResumed, h});
+      }
+      // Manual targets win over perception; a lost hand keeps what the policy gave it.
+      if (hand.has_manual) {
+        SetGoal(h, X_WB * hand.p_BT_manual, controller);
+      } else if (fresh) {
+        // The target predicted to now, as the in-process loop does at every tick: a goal that
+        // steps at the perception rate moves the gaze capsules in steps, and a hand resting
+        // against one ripples at that rate.
+        const double ahead_s = static_cast<double>(std::max<std::int64_t>(0, now_ns - hand.valid_ns)) / kNsPerS;
+        SetGoal(h, X_WB * Eigen::Vector3d(hand.p_BT + ahead_s * hand.v_BT), controller);
+      }
+    }
+  }
+
+  bool any_goal() const { return hands_[0].has_goal || hands_[1].has_goal; }
+
+ private:
+  void Apply(const CommandSample& c, control::Controller& controller) {
+    HandInput& hand = hands_[HandIndex(c.hand)];  // only read by kinds whose hand the gate checked
+    switch (c.kind) {
+      case CommandKind::kEnableOcclusionAvoidance: controller.SetGazeCapsulesEnabled(true); break;
+      case CommandKind::kDisableOcclusionAvoidance: controller.SetGazeCapsulesEnabled(false); break;
+      case CommandKind::kAttachObject:
+        controller.AttachObject(c.hand, HeldCapsule(model_, config_, c.hand, c.object_radius, c.object_length));
+        break;
+      case CommandKind::kDetachObject: controller.DetachObject(); break;
+      case CommandKind::kSetAvoidanceMode:
+        controller.SetMode(c.avoidance_mode == AvoidanceMode::kAllYellowPairs ? control::AvoidanceMode::kMultiPair
+                                                                               : control::AvoidanceMode::kPaper);
+        break;
+      case CommandKind::kSetManualTarget:
+        hand.has_manual = true;
+        hand.p_BT_manual = c.p_BT;
+        break;
+      case CommandKind::kClearManualTarget: hand.has_manual = false; break;
+    }
+    ++report_.commands_applied;
+  }
+
+  void SetGoal(std::size_t h, const Eigen::Vector3d& p_WT, control::Controller& controller) {
+    HandInput& hand = hands_[h];
+    if (hand.has_goal && p_WT == hand.goal) return;
+    controller.SetTarget(control::kHands[h], p_WT);
+    hand.has_goal = true;
+    hand.goal = p_WT;
+  }
+
+  const control::RobotModel& model_;
+  const control::ControllerConfig& config_;
+  const LostTargetResponse& lost_response_;
+  std::int64_t max_age_ns_;
+  ControlNodeReport& report_;
+  SpscQueue<NodeEvent>& events_;
+  std::array<HandInput, control::kNumHands> hands_;
+  TargetsSample frame_;
+  CommandSample command_;
+};
+
 // The generator's posture (robot_sim::kGeneratePosture over the rest configuration).
 Eigen::VectorXd InitialPosture(const control::RobotModel& model) {
   return robot_sim::RestWith(model, robot_sim::kGeneratePosture);
@@ -91,11 +196,11 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
     control::ForwardKinematics(model, InitialPosture(model), ws);
     ApplyPointingDefaults(cards, robot_sim::HumanoidHeadRig(640, 480, 10.0, model, ws), true, config);
   }
-  control::Controller controller(model, config);
+  // The robot's own pairs are measured apart from the virtual segments' (min_distance).
+  robot_sim::ControlLoop loop(model, config, InitialPosture(model), {.walk = std::nullopt, .measures = {.self_distance = true}});
+  control::Controller& controller = loop.controller();
   controller.SetGazeCapsulesEnabled(options.occlusion_avoidance);
   if (fixed_rig) controller.SetGazeCapsuleOriginInB(fixed_rig->rig.CentreInB());
-  robot_sim::KinematicSim sim(model, config.dt);
-  sim.Reset(InitialPosture(model));
   const LostTargetResponse lost_response(model, config, options.lost_policy);
 
   Participant participant(options.domain_id, options.config);
@@ -107,7 +212,7 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
   InputSubscriber input(participant, options.gate);
   std::fprintf(log, "control-node: %s, %d joints, domain %u, %s, lost targets: %s, occlusion avoidance %s\n",
                model_path.c_str(), model.num_joints(), options.domain_id, Describe(options.config).c_str(),
-               std::string(perception::LostTargetPolicyName(options.lost_policy)).c_str(),
+               std::string(LostTargetPolicyName(options.lost_policy)).c_str(),
                options.occlusion_avoidance ? "on" : "off");
   if (fixed_rig) {
     const Eigen::Vector3d p_B = fixed_rig->rig.CentreInB();
@@ -118,52 +223,12 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
 
   ControlNodeReport report;
   report.lost_policy = options.lost_policy;
-  report.min_distance = report.min_clearance = std::numeric_limits<double>::infinity();
-  // The robot's own pairs lead the world's pair list; virtual segments' pairs follow.
-  control::CollisionReport self_report;
-  const std::size_t num_robot_pairs = model.collision_pairs().size();
-  std::array<HandInput, control::kNumHands> hands;
-  const auto max_age_ns = static_cast<std::int64_t>(options.gate.max_age * kNsPerS);
-  const Eigen::VectorXd hold = Eigen::VectorXd::Zero(model.num_joints());
   JointStateSample joint_state;
   CollisionStatusSample collision;
-  TargetsSample frame;
-  CommandSample command;
-
-  auto apply = [&](const CommandSample& c) {
-    HandInput& hand = hands[c.hand == Hand::kLeft ? 1 : 0];  // only read by kinds whose hand the gate checked
-    switch (c.kind) {
-      case CommandKind::kEnableOcclusionAvoidance: controller.SetGazeCapsulesEnabled(true); break;
-      case CommandKind::kDisableOcclusionAvoidance: controller.SetGazeCapsulesEnabled(false); break;
-      case CommandKind::kAttachObject:
-        controller.AttachObject(ToControlHand(c.hand),
-                                HeldCapsule(model, config, c.hand, c.object_radius, c.object_length));
-        break;
-      case CommandKind::kDetachObject: controller.DetachObject(); break;
-      case CommandKind::kSetAvoidanceMode:
-        controller.SetMode(c.avoidance_mode == AvoidanceMode::kAllYellowPairs
-                               ? control::AvoidanceMode::kMultiPair
-                               : control::AvoidanceMode::kPaper);
-        break;
-      case CommandKind::kSetManualTarget:
-        hand.has_manual = true;
-        hand.p_BT_manual = c.p_BT;
-        break;
-      case CommandKind::kClearManualTarget: hand.has_manual = false; break;
-    }
-    ++report.commands_applied;
-  };
-  auto set_goal = [&](std::size_t h, const Eigen::Vector3d& p_WT) {
-    HandInput& hand = hands[h];
-    if (hand.has_goal && p_WT == hand.goal) return;
-    controller.SetTarget(control::kHands[h], p_WT);
-    hand.has_goal = true;
-    hand.goal = p_WT;
-  };
-
   // The control thread: everything in it is allocation-free and non-blocking; its events
   // reach the log through `events`.
   SpscQueue<NodeEvent> events(64);
+  NodeInputs inputs(model, config, lost_response, static_cast<std::int64_t>(options.gate.max_age * kNsPerS), report, events);
   std::atomic<bool> done{false};
   const std::int64_t max_ticks =
       options.duration > 0.0 ? std::max<std::int64_t>(1, std::llround(options.duration / config.dt)) : -1;
@@ -172,68 +237,18 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
   PeriodicThread control_thread(loop_options, options.realtime, [&](const TickInfo& tick) {
     if (tick.tick == 0) events.TryPush({NodeEvent::Kind::kStarted, 0});
     const std::int64_t now_ns = WallClockNs();
-    while (input.TryPopTargets(&frame)) {
-      for (std::uint32_t i = 0; i < frame.count; ++i) {
-        const TargetSample& target = frame.targets[i];
-        HandInput& hand = hands[static_cast<std::size_t>(target.hand)];
-        if (target.stamp_ns < hand.stamp_ns) continue;  // older than what we have
-        hand.has_target = true;
-        hand.p_BT = target.p_BT;
-        hand.v_BT = target.v_BT;
-        hand.stamp_ns = target.stamp_ns;
-        hand.valid_ns = target.stamp_ns + std::llround(target.stale_age * kNsPerS);
-      }
-    }
-    while (input.TryPopCommand(&command)) apply(command);
-
-    // Targets come in B; the controller wants W (B as of the last step; the heel stays at rest).
-    const Eigen::Isometry3d X_WB = controller.kinematics().X_BW().inverse();
-    for (std::size_t h = 0; h < hands.size(); ++h) {
-      HandInput& hand = hands[h];
-      const bool fresh = hand.has_target && now_ns - hand.stamp_ns <= max_age_ns;
-      if (hand.has_target && !fresh && !hand.lost) {
-        hand.lost = true;
-        ++report.lost_events;
-        events.TryPush({NodeEvent::Kind::kLost, h});
-        if (!hand.has_manual) {
-          if (const Eigen::Vector3d* goal = lost_response.GoalWhenLost(control::kHands[h])) set_goal(h, *goal);
-        }
-      } else if (fresh && hand.lost) {
-        hand.lost = false;
-        ++report.resumed_events;
-        events.TryPush({NodeEvent::Kind::kResumed, h});
-      }
-      // Manual targets win over perception; a lost hand keeps what the policy gave it.
-      if (hand.has_manual) {
-        set_goal(h, X_WB * hand.p_BT_manual);
-      } else if (fresh) {
-        // The target predicted to now, as the in-process loop does at every tick: a goal that
-        // steps at the perception rate moves the gaze capsules in steps, and a hand resting
-        // against one ripples at that rate.
-        const double ahead_s = static_cast<double>(std::max<std::int64_t>(0, now_ns - hand.valid_ns)) / kNsPerS;
-        set_goal(h, X_WB * Eigen::Vector3d(hand.p_BT + ahead_s * hand.v_BT));
-      }
-    }
-
+    inputs.Drain(input, controller);
+    inputs.UpdateGoals(now_ns, controller);
     // The step runs every tick (its collision status is published); its motion applies
     // only once a hand has had a goal: until then the robot holds its initial posture.
-    const control::StepResult& result = controller.Step(sim.q());
-    if (result.status != control::StepStatus::kOk) ++report.invalid_steps;
-    const bool any_goal = hands[0].has_goal || hands[1].has_goal;
-    sim.Integrate(any_goal ? result.qdot : hold);
-    if (result.num_evaluated > 0) report.min_clearance = std::min(report.min_clearance, result.d);
-    controller.world().Evaluate(controller.world().pairs().first(num_robot_pairs), config.d_a, self_report);
-    if (self_report.num_evaluated > 0) {
-      report.min_distance = std::min(report.min_distance, self_report.closest.distance);
-    }
+    loop.Tick(0.0, inputs.any_goal());
 
     const std::int64_t stamp_ns = WallClockNs();
-    FillJointState(sim.q(), sim.qdot(), stamp_ns, &joint_state);
+    FillJointState(loop.sim().q(), loop.sim().qdot(), stamp_ns, &joint_state);
     publisher.PushJointState(joint_state);
-    FillCollisionStatus(result, controller.kinematics().X_BW(), stamp_ns, &collision);
+    FillCollisionStatus(loop.result(), controller.kinematics().X_BW(), stamp_ns, &collision);
     publisher.PushCollisionStatus(collision);
-    ++report.ticks;
-    const bool keep_going = max_ticks < 0 || report.ticks < max_ticks;
+    const bool keep_going = max_ticks < 0 || loop.metrics().ticks < max_ticks;
     if (!keep_going) done.store(true, std::memory_order_release);
     return keep_going;
   });
@@ -251,8 +266,7 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
         case NodeEvent::Kind::kLost:
           std::fprintf(log, "control-node: %s target lost (no fresh target for %.2f s): %s\n", hand,
                        options.gate.max_age,
-                       options.lost_policy == perception::LostTargetPolicy::kHoldLast ? "holding its last goal"
-                                                                                      : "returning to rest");
+                       options.lost_policy == LostTargetPolicy::kHoldLast ? "holding its last goal" : "returning to rest");
           break;
         case NodeEvent::Kind::kResumed: std::fprintf(log, "control-node: %s target back: resuming\n", hand); break;
       }
@@ -266,6 +280,11 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
   control_thread.Join();
   drain();
   publisher.Flush(1'000'000'000);
+  const robot_sim::LoopMetrics& m = loop.metrics();
+  report.ticks = m.ticks;
+  report.invalid_steps = m.invalid_steps;
+  report.min_distance = m.min_self_distance_m;
+  report.min_clearance = m.min_distance_m;
   report.loop = control_thread.stats();
   report.realtime = control_thread.realtime();
   report.input = input.stats();
@@ -287,7 +306,7 @@ void PrintControlNodeReport(const ControlNodeReport& report, std::FILE* out) {
                1e-3 * static_cast<double>(late.p99_ns()), 1e-3 * static_cast<double>(late.max_ns()));
   std::fprintf(out, "control-node: realtime %s\n", report.realtime.Describe().c_str());
   std::fprintf(out, "control-node: lost_policy=%s lost_events=%lld resumed_events=%lld commands_applied=%lld\n",
-               std::string(perception::LostTargetPolicyName(report.lost_policy)).c_str(),
+               std::string(LostTargetPolicyName(report.lost_policy)).c_str(),
                static_cast<long long>(report.lost_events), static_cast<long long>(report.resumed_events),
                static_cast<long long>(report.commands_applied));
   auto counters = [&](const char* what, const GateCounters& c) {

@@ -31,7 +31,8 @@ std::string Point(const Eigen::Vector3d& p) {
   return text.str();
 }
 
-const char* HandName(Hand hand) {
+// The wire value as received: a hand the gate would reject prints as "hand?".
+const char* WireHandName(Hand hand) {
   switch (hand) {
     case Hand::kRight: return "right";
     case Hand::kLeft: return "left";
@@ -59,7 +60,7 @@ std::string Format(const TargetsSample& s, const std::vector<std::string>&) {
   text << "t=" << Seconds(s.stamp_ns) << " targets=" << s.count;
   for (std::uint32_t i = 0; i < std::min<std::uint32_t>(s.count, TargetsSample::kCapacity); ++i) {
     const TargetSample& t = s.targets[i];
-    text << " [id " << t.id << " " << HandName(t.hand) << " p_BT=" << Point(t.p_BT)
+    text << " [id " << t.id << " " << WireHandName(t.hand) << " p_BT=" << Point(t.p_BT)
          << (t.visible ? " visible" : " hidden") << " age=" << t.stale_age << "s]";
   }
   return text.str();
@@ -84,7 +85,7 @@ std::string Format(const CommandSample& s, const std::vector<std::string>&) {
   const auto kind = static_cast<std::size_t>(s.kind);
   std::ostringstream text;
   text << "t=" << Seconds(s.stamp_ns) << " kind=" << (kind < 7 ? kKinds[kind] : "?")
-       << " hand=" << HandName(s.hand);
+       << " hand=" << WireHandName(s.hand);
   return text.str();
 }
 

@@ -19,6 +19,7 @@
 #include "pointguard/perception/frame_source.h"
 #include "pointguard/robot_sim/robot_model_file.h"
 #include "pointguard/robot_sim/target_motion.h"
+#include "pointguard/app/hands.h"
 
 namespace pointguard::app::dds {
 namespace {
@@ -145,7 +146,7 @@ Pass OpenSimPass(const PerceptionNodeOptions& options, SimInTheLoop& sim) {
 TargetSample ToSample(const perception::TrackedTarget& target, const Eigen::Isometry3d& X_BF, std::int64_t now_ns) {
   TargetSample sample;
   sample.id = static_cast<std::uint32_t>(target.id);
-  sample.hand = target.hand == datasets::Hand::kLeft ? Hand::kLeft : Hand::kRight;
+  sample.hand = ToControlHand(target.hand);
   sample.p_BT = X_BF * target.p_BT;
   sample.v_BT = X_BF.linear() * target.v_BT;
   sample.visible = target.visible;

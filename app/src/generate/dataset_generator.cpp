@@ -28,15 +28,6 @@ constexpr std::array<int, 2> kTagIds = {0, 1};  // right hand's, left hand's
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
-datasets::Visibility ToVisibility(robot_sim::TargetVisibility visibility) {
-  switch (visibility) {
-    case robot_sim::TargetVisibility::kVisible: return datasets::Visibility::kVisible;
-    case robot_sim::TargetVisibility::kOccluded: return datasets::Visibility::kOccluded;
-    case robot_sim::TargetVisibility::kOutOfView: return datasets::Visibility::kOutOfView;
-  }
-  return datasets::Visibility::kOutOfView;
-}
-
 void Validate(const GenerateOptions& o) {
   const auto fail = [](const std::string& option, const std::string& value, const std::string& what) {
     throw std::invalid_argument(option + ": " + value + " " + what);
@@ -166,7 +157,7 @@ GenerateReport GenerateDataset(const GenerateOptions& options,
     for (std::size_t i = 0; i < 2; ++i) {
       for (int camera = 0; camera < 2; ++camera) {
         const robot_sim::TargetView& seen = (camera == 0 ? frame.view.left : frame.view.right).targets[i];
-        writer.WriteCorners({frame.t_ns, seen.id, camera, ToVisibility(seen.visibility),
+        writer.WriteCorners({frame.t_ns, seen.id, camera, seen.visibility,
                              seen.visible_fraction, seen.corners_px});
       }
     }

@@ -1,8 +1,6 @@
 #include "pointguard/app/pipeline/closed_loop.h"
 
-#include <chrono>
 #include <cmath>
-#include <limits>
 #include <string>
 
 
@@ -11,8 +9,6 @@ namespace {
 
 using control::Hand;
 using control::kNumHands;
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 const char* ShortState(perception::TrackState state) {
   switch (state) {
@@ -26,17 +22,14 @@ const char* ShortState(perception::TrackState state) {
 }  // namespace
 
 ClosedLoop::ClosedLoop(const control::RobotModel& model, const control::ControllerConfig& config,
-                       const perception::TrackerSettings& tracking, const Eigen::VectorXd& q0,
+                       const perception::TrackerSettings& tracking, LostTargetPolicy lost_policy, const Eigen::VectorXd& q0,
                        bool gaze_capsules, const std::optional<robot_sim::WalkCommand>& walk)
-    : model_(model), controller_(model, config), tracking_(tracking), sim_(model, config.dt),
-      lost_response_(model, config, tracking.lost_policy) {
-  sim_.Reset(q0);
-  q_stepped_ = sim_.q();
-  controller_.SetGazeCapsulesEnabled(gaze_capsules);
-  if (walk) walking_.emplace(model, *walk);
+    : model_(model),
+      loop_(model, config, q0, {.walk = walk, .measures = {.self_distance = true, .virtual_distance = true}}),
+      tracking_(tracking),
+      lost_response_(model, config, lost_policy) {
+  loop_.controller().SetGazeCapsulesEnabled(gaze_capsules);
   track_state_.fill(perception::TrackState::kLost);
-  metrics_.min_distance_m = kInf;
-  metrics_.min_gaze_clearance_m = kInf;
 }
 
 void ClosedLoop::Deliver(const TargetHandoff& handoff, std::int64_t now_ns) {
@@ -48,7 +41,7 @@ void ClosedLoop::Deliver(const TargetHandoff& handoff, std::int64_t now_ns) {
     const perception::TrackedTarget target = perception::PredictTrack(handoff.tracks[h], tracking_, now_ns);
     track_state_[h] = target.state;
     if (target.state != perception::TrackState::kLost) {
-      controller_.SetTarget(control::kHands[h], handoff.X_WF * target.p_BT);
+      loop_.controller().SetTarget(control::kHands[h], handoff.X_WF * target.p_BT);
     } else {
       ApplyLostPolicy(h);
     }
@@ -64,7 +57,7 @@ void ClosedLoop::UpdateStaleness(std::int64_t t_ns) {
     if (!last_.has_track[h]) continue;
     const perception::TrackedTarget target = perception::PredictTrack(last_.tracks[h], tracking_, t_ns);
     if (target.state == perception::TrackState::kLost && track_state_[h] != perception::TrackState::kLost) ApplyLostPolicy(h);
-    if (target.state != perception::TrackState::kLost) controller_.SetTarget(control::kHands[h], last_.X_WF * target.p_BT);
+    if (target.state != perception::TrackState::kLost) loop_.controller().SetTarget(control::kHands[h], last_.X_WF * target.p_BT);
     track_state_[h] = target.state;
   }
 }
@@ -73,7 +66,7 @@ void ClosedLoop::ApplyLostPolicy(std::size_t h) {
   // A target never seen leaves the initial posture whatever the policy.
   if (!last_.tracks[h].initialized) return;
   if (const Eigen::Vector3d* p_W_goal = lost_response_.GoalWhenLost(control::kHands[h])) {
-    controller_.SetTarget(control::kHands[h], *p_W_goal);
+    loop_.controller().SetTarget(control::kHands[h], *p_W_goal);
   }
 }
 
@@ -85,43 +78,17 @@ void ClosedLoop::Tick(std::int64_t tick, std::int64_t t_ns, std::int64_t start_n
   tick_ = tick;
   t_ns_ = t_ns;
   UpdateStaleness(t_ns);
-  q_stepped_ = sim_.q();
-  if (walking_) {
-    const double t = static_cast<double>(t_ns - start_ns) * 1e-9;
-    walking_->Apply(walking_->Evaluate(t), q_stepped_, controller_.world());
-    for (const int j : walking_->heel_joints()) sim_.SetJoint(j, q_stepped_[j]);
-    q_stepped_ = sim_.q();
-  }
-  const auto start = std::chrono::steady_clock::now();
-  const control::StepResult& r = controller_.Step(q_stepped_);
-  metrics_.step_time.Add(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start).count());
-  const robot_sim::SimCounters before = sim_.counters();
-  sim_.Integrate(r.qdot);
-  const robot_sim::SimCounters& after = sim_.counters();
-  metrics_.joint_limit_violations += (after.position_clamps - before.position_clamps) +
-                                     (after.velocity_clamps - before.velocity_clamps);
-
-  ++metrics_.ticks;
-  // The world's pair list starts with the model's pairs; the added segments' pairs follow.
-  const control::CollisionWorld& world = controller_.world();
-  const std::size_t num_robot_pairs = model_.collision_pairs().size();
-  const double d_a = controller_.config().d_a;
-  world.Evaluate(world.pairs().first(num_robot_pairs), d_a, self_report_);
-  if (self_report_.num_evaluated > 0) {
-    metrics_.min_distance_m = std::min(metrics_.min_distance_m, self_report_.closest.distance);
-    if (self_report_.closest.distance < 0.0) ++metrics_.penetrations;
-  }
-  world.Evaluate(world.pairs().subspan(num_robot_pairs), d_a, virtual_report_);
-  if (virtual_report_.num_evaluated > 0) {
-    metrics_.min_gaze_clearance_m = std::min(metrics_.min_gaze_clearance_m, virtual_report_.closest.distance);
-  }
-  if (r.status != control::StepStatus::kOk) ++metrics_.invalid_steps;
+  const robot_sim::LoopTick& done = loop_.Tick(static_cast<double>(t_ns - start_ns) * 1e-9);
+  metrics_.step_time.Add(done.step_time_ns);
+  const control::StepResult& r = loop_.result();
+  const control::Controller& controller = loop_.controller();
   bool lost = false;
   for (std::size_t h = 0; h < kNumHands; ++h) {
-    if (r.gaze_capsule_on[h] != gaze_on_[h] && metrics_.ticks > 1) ++metrics_.occlusion_state_changes;
+    if (r.gaze_capsule_on[h] != gaze_on_[h] && loop_.metrics().ticks > 1) ++metrics_.occlusion_state_changes;
     gaze_on_[h] = r.gaze_capsule_on[h];
-    lost = lost || (controller_.has_target(control::kHands[h]) && track_state_[h] == perception::TrackState::kLost);
-    if (controller_.has_target(control::kHands[h])) {
+    const bool has_goal = controller.has_target(control::kHands[h]);
+    lost = lost || (has_goal && track_state_[h] == perception::TrackState::kLost);
+    if (has_goal) {
       metrics_.error_sum_m[h] += r.error_m[h];
       ++metrics_.error_ticks[h];
     }
@@ -153,7 +120,8 @@ std::vector<std::string> ClosedLoop::LogColumns(bool with_truth) const {
 }
 
 void ClosedLoop::FillRow(LogRow& row, bool with_truth) const {
-  const control::StepResult& r = controller_.result();
+  const control::StepResult& r = loop_.result();
+  const control::Controller& controller = loop_.controller();
   std::size_t c = 0;
   row.Set(c++, t_ns_);
   row.Set(c++, tick_);
@@ -165,7 +133,7 @@ void ClosedLoop::FillRow(LogRow& row, bool with_truth) const {
   row.Set(c++, r.closest_a);
   row.Set(c++, r.closest_b);
   for (std::size_t h = 0; h < kNumHands; ++h) {
-    if (controller_.has_target(control::kHands[h])) row.Set(c, r.error_m[h]);
+    if (controller.has_target(control::kHands[h])) row.Set(c, r.error_m[h]);
     ++c;
   }
   for (const auto* points : {&r.p_W_hand, &r.p_W_target, &r.p_W_reference}) {
@@ -190,7 +158,8 @@ void ClosedLoop::FillRow(LogRow& row, bool with_truth) const {
   row.Set(c++, r.gaze_capsule_on[1] ? 1 : 0);
   row.Set(c++, r.gaze_error_rad);
   row.Set(c++, control::StepStatusName(r.status));
-  for (Eigen::Index j = 0; j < q_stepped_.size(); ++j) row.Set(c++, q_stepped_[j]);
+  const Eigen::VectorXd& q_stepped = loop_.q_stepped();
+  for (Eigen::Index j = 0; j < q_stepped.size(); ++j) row.Set(c++, q_stepped[j]);
   for (Eigen::Index j = 0; j < r.qdot.size(); ++j) row.Set(c++, r.qdot[j]);
 }
 

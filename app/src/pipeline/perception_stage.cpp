@@ -1,6 +1,7 @@
 #include "pointguard/app/pipeline/perception_stage.h"
 
 #include <chrono>
+#include "pointguard/app/hands.h"
 
 namespace pointguard::app {
 namespace {
@@ -86,7 +87,7 @@ void PerceptionStage::FillHandoff(const std::vector<perception::TargetTrack>& tr
   h.frame_index = static_cast<std::int64_t>(result_.index);
   h.X_WF = X_WF;
   for (const perception::TargetTrack& track : tracks) {
-    const std::size_t hand = track.hand == datasets::Hand::kLeft ? 1 : 0;
+    const std::size_t hand = HandIndex(track.hand);
     if (h.has_track[hand]) continue;  // the first target of each hand drives it
     h.has_track[hand] = true;
     h.tracks[hand] = track;

@@ -119,7 +119,7 @@ void ApplyPerception(const Section& s, RunConfig& config) {
       if (config.perception_latency_s < 0 || config.perception_latency_s > 1) s.Fail(key, s.Text(value, key) + " ms is not in [0, 1000]");
     } else if (key == "lost_policy") {
       const std::string text = s.Text(value, key);
-      s.Check([&] { t.lost_policy = perception::ParseLostTargetPolicy(text); }, key);
+      s.Check([&] { config.lost_policy = ParseLostTargetPolicy(text); }, key);
     } else if (key == "roi_tracking") {
       p.roi_tracking = s.Bool(value, key);
     } else if (key == "full_frame_every") {

@@ -50,12 +50,12 @@ SimCapture SimWorld::Render(double t_s, const Eigen::VectorXd& q, std::uint64_t 
     const robot_sim::TargetView& r = view.right.targets[i];
     // Hidden by the robot: some of the black square is behind the robot's own body in some eye
     // (another card in front does not count: that is the world, not the robot).
-    capture.hidden[i] = (l.visibility == robot_sim::TargetVisibility::kOccluded && l.occluder_fraction > 0) ||
-                        (r.visibility == robot_sim::TargetVisibility::kOccluded && r.occluder_fraction > 0);
-    capture.visible[i] = l.visibility == robot_sim::TargetVisibility::kVisible &&
-                         r.visibility == robot_sim::TargetVisibility::kVisible;
-    capture.in_view[i] = l.visibility != robot_sim::TargetVisibility::kOutOfView &&
-                         r.visibility != robot_sim::TargetVisibility::kOutOfView;
+    capture.hidden[i] = (l.visibility == datasets::Visibility::kOccluded && l.occluder_fraction > 0) ||
+                        (r.visibility == datasets::Visibility::kOccluded && r.occluder_fraction > 0);
+    capture.visible[i] = l.visibility == datasets::Visibility::kVisible &&
+                         r.visibility == datasets::Visibility::kVisible;
+    capture.in_view[i] = l.visibility != datasets::Visibility::kOutOfView &&
+                         r.visibility != datasets::Visibility::kOutOfView;
   }
   frame.left = view.left.image;
   frame.right = view.right.image;

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "pointguard/app/spsc_queue.h"
+#include "pointguard/app/runtime/spsc_queue.h"
 
 namespace pointguard::app {
 

@@ -6,7 +6,8 @@
 // State per target: p_BT, v_BT in B; white-acceleration process noise. A sighting enters
 // with its own covariance (from the stereo fit), floored. States, by the age since the last
 // accepted sighting: tracking (age <= coast_after_s), coasting (extrapolated, up to
-// lost_after_s), lost (the consumer applies lost_policy).
+// lost_after_s), lost (what a lost target means is the consumer's decision: the app's
+// LostTargetPolicy).
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -22,16 +23,6 @@ namespace pointguard::perception {
 enum class TrackState { kTracking, kCoasting, kLost };
 std::string_view TrackStateName(TrackState state);  // "tracking" | "coasting" | "lost"
 
-// What the controller does with a lost target.
-enum class LostTargetPolicy {
-  kHoldLast,      // keep pointing at the last estimate (velocity zero): the default, because a
-                  // vision drop-out then moves nothing the operator did not see move
-  kReturnToRest,  // bring that hand back to its rest posture
-};
-std::string_view LostTargetPolicyName(LostTargetPolicy policy);  // "hold_last" | "return_to_rest"
-// Throws std::invalid_argument naming the value for anything but those two names.
-LostTargetPolicy ParseLostTargetPolicy(std::string_view name);
-
 struct TrackerSettings {
   double acceleration_noise = 3.0;    // sqrt of the white-acceleration PSD [m/s^2/sqrt(Hz)]
   double initial_velocity_sigma = 1.0;  // [m/s]
@@ -41,7 +32,6 @@ struct TrackerSettings {
   double coast_after_s = 0.15;        // older than this: coasting [s]
   double lost_after_s = 0.6;          // older than this: lost [s]
   double max_extrapolation_s = 0.25;  // predictions never extrapolate further past a sighting [s]
-  LostTargetPolicy lost_policy = LostTargetPolicy::kHoldLast;
 };
 
 // Throws std::invalid_argument naming the field and value when a setting is out of range.
@@ -74,7 +64,6 @@ struct TrackedTarget {
   TrackState state = TrackState::kLost;
   double age_s = 0;      // since the last accepted sighting [s]
   std::int64_t stamp_ns = 0;
-  LostTargetPolicy lost_policy = LostTargetPolicy::kHoldLast;
 };
 
 // Pure: the track seen at t_ns. Allocation-free (callable from the control thread).

@@ -25,6 +25,7 @@
 #include <opencv2/core.hpp>
 
 #include "pointguard/calibration/camera_model.h"
+#include "pointguard/datasets/euroc_dataset.h"  // datasets::Visibility
 
 namespace pointguard::robot_sim {
 
@@ -81,12 +82,6 @@ struct RenderSettings {
 // Throws std::invalid_argument naming the field and value when a setting is out of range.
 void ValidateRenderSettings(const RenderSettings& settings);
 
-enum class TargetVisibility {
-  kVisible,    // all four corners in the image, facing the camera, nothing in front of the tag
-  kOccluded,   // in view, but some of the black square is behind a nearer surface
-  kOutOfView,  // a corner is outside the image or behind the camera, or the tag faces away
-};
-
 // What one camera sees of one target.
 // Invariant: corners_px[k] = camera.Project(X_CT * TagCorners(tag_size_m)[k]) (NaN when that
 // corner is behind the camera); visible_fraction in [0, 1] is the share of the pixel centres
@@ -95,7 +90,7 @@ enum class TargetVisibility {
 // body, as opposed to another card): occluder_fraction > 0 is "hidden by the robot".
 struct TargetView {
   int id = 0;
-  TargetVisibility visibility = TargetVisibility::kOutOfView;
+  datasets::Visibility visibility = datasets::Visibility::kOutOfView;
   double visible_fraction = 0;
   double occluder_fraction = 0;
   std::array<Eigen::Vector2d, 4> corners_px{};

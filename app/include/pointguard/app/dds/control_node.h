@@ -28,7 +28,7 @@
 #include "pointguard/app/dds/target_gate.h"
 #include "pointguard/app/runtime/periodic_loop.h"
 #include "pointguard/app/runtime/realtime.h"
-#include "pointguard/perception/tracker.h"
+#include "pointguard/app/pipeline/lost_target.h"
 
 namespace pointguard::app::dds {
 
@@ -38,7 +38,7 @@ struct ControlNodeOptions {
   std::filesystem::path model;  // robot model YAML; empty: robot_sim/models/humanoid.yaml
   double duration = 0.0;        // [s]; 0 runs until SIGINT/SIGTERM
   TargetGateConfig gate;
-  perception::LostTargetPolicy lost_policy = perception::LostTargetPolicy::kHoldLast;
+  LostTargetPolicy lost_policy = LostTargetPolicy::kHoldLast;
   // The gaze-line capsules that keep the arms out of the cameras' view of the targets (the
   // controller's default: off); Commands switch them at run time.
   bool occlusion_avoidance = false;
@@ -65,7 +65,7 @@ struct ControlNodeReport {
   double min_distance = 0.0;          // [m] smallest distance between the robot's own segments
   double min_clearance = 0.0;         // [m] smallest closest-pair distance the controller saw,
                                       // virtual segments (gaze capsules, held object) included
-  perception::LostTargetPolicy lost_policy = perception::LostTargetPolicy::kHoldLast;
+  LostTargetPolicy lost_policy = LostTargetPolicy::kHoldLast;
   LoopStats loop;                     // deadline misses, wake-up lateness
   RealtimeReport realtime;            // what SCHED_FIFO / mlockall were granted
   InputSubscriberStats input;

@@ -29,8 +29,4 @@ void FillJointState(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, std::
 void FillCollisionStatus(const control::StepResult& result, const Eigen::Isometry3d& X_BW,
                          std::int64_t stamp_ns, CollisionStatusSample* out);
 
-inline control::Hand ToControlHand(Hand hand) {
-  return hand == Hand::kLeft ? control::Hand::kLeft : control::Hand::kRight;
-}
-
 }  // namespace pointguard::app::dds

@@ -14,7 +14,7 @@
 #include "pointguard/app/dds/endpoints.h"
 #include "pointguard/app/dds/samples.h"
 #include "pointguard/app/dds/target_gate.h"
-#include "pointguard/app/spsc_queue.h"
+#include "pointguard/app/runtime/spsc_queue.h"
 
 namespace pointguard::app::dds {
 

@@ -2,7 +2,8 @@
 // The DDS bridge's plain data: what the control, perception and runtime code hand to the
 // publisher and receive from the subscriber. Fixed capacity, trivially copyable, no strings:
 // names (joints, segments) are given once when a publisher is built, and samples refer to
-// them by index. Nothing here depends on Cyclone DDS or on the controller's internals.
+// them by index. Nothing here depends on Cyclone DDS or on the controller's internals (the
+// hand is the controller's vocabulary).
 //
 // Time stamps are int64 nanoseconds of the wall clock (CLOCK_REALTIME), as ROS 2 stamps
 // are, so that two processes (or two machines with synchronised clocks) can compare them.
@@ -13,6 +14,8 @@
 
 #include <Eigen/Core>
 
+#include "pointguard/control/controller.h"
+
 namespace pointguard::app::dds {
 
 // The wall-clock time [ns] that stamps samples.
@@ -22,9 +25,9 @@ inline std::int64_t WallClockNs() {
       .count();
 }
 
-// The underlying values are the wire values (pointguard_msgs Target_Constants::HAND_*).
-// A received enum may hold any uint8 value until a gate has checked it.
-enum class Hand : std::uint8_t { kRight = 0, kLeft = 1 };
+// The robot's hands; their values are the wire values (pointguard_msgs Target_Constants::HAND_*).
+// A received sample may hold any uint8 value until a gate has checked it.
+using Hand = control::Hand;
 
 // sensor_msgs/JointState of one control tick. Invariant: joint_count equals the number of
 // joint names the publisher was built with; entries past joint_count are ignored.

@@ -11,7 +11,7 @@
 // (latency compensation) and becomes that hand's goal; at every tick after it, until the next
 // delivery, the goal is the track predicted to that tick. A goal that stepped at 10 Hz moved
 // the gaze capsules (which end at the goals) in steps too, and a hand resting against one
-// rippled at 10 Hz; the prediction moves both smoothly. A lost target follows the tracker's lost
+// rippled at 10 Hz; the prediction moves both smoothly. A lost target follows the run's lost
 // policy: hold_last keeps the last goal, return_to_rest sends the hand back to its rest
 // posture. A hand never seen keeps the initial posture. With no goal the gaze aims at the
 // goals' midpoint (the controller's default), so the head follows the targets.
@@ -23,36 +23,20 @@
 #include <Eigen/Geometry>
 
 #include "pointguard/app/pipeline/lost_target.h"
+#include "pointguard/app/pipeline/target_handoff.h"
 #include "pointguard/app/record/log_row.h"
 #include "pointguard/app/runtime/latency_stats.h"
 #include "pointguard/control/controller.h"
 #include "pointguard/perception/tracker.h"
-#include "pointguard/robot_sim/kinematic_sim.h"
-#include "pointguard/robot_sim/walking.h"
+#include "pointguard/robot_sim/control_loop.h"
 
 namespace pointguard::app {
 
-// One perception result as the control thread receives it: plain data, fixed size.
-// Invariant: has_track[h] => tracks[h].hand is hand h; X_WF is the tracking frame in W.
-struct TargetHandoff {
-  std::int64_t capture_ns = 0;  // [ns] the frame's capture time
-  std::int64_t frame_index = 0;
-  std::array<bool, control::kNumHands> has_track{};
-  std::array<perception::TargetTrack, control::kNumHands> tracks{};  // right, left
-  Eigen::Isometry3d X_WF = Eigen::Isometry3d::Identity();
-};
-
-// What the closed loop measured. Invariant: ticks == number of Tick() calls.
+// What the closed loop measured beyond the control loop's metrics (robot_sim::LoopMetrics:
+// ticks, self-collision, gaze clearance, invalid steps, joint limits).
+// Invariant: the error sums cover error_ticks ticks each.
 struct ClosedLoopMetrics {
-  std::int64_t ticks = 0;
   std::int64_t handoffs = 0;
-  // Self-collision: the model's collision pairs only. The gaze capsules are not the robot: an
-  // arm inside one is in the cameras' view, not in collision, and is measured apart.
-  double min_distance_m = 0;        // +inf until a pair is evaluated
-  std::int64_t penetrations = 0;    // ticks with a robot pair at d < 0
-  double min_gaze_clearance_m = 0;  // closest arm to a gaze capsule while on; +inf if never on
-  std::int64_t invalid_steps = 0;   // Step() statuses other than ok
-  std::int64_t joint_limit_violations = 0;  // simulator position + velocity clamps
   std::int64_t occlusion_state_changes = 0; // gaze capsules switching on or off
   std::int64_t lost_ticks = 0;      // ticks during which some hand's target was lost
   std::array<double, control::kNumHands> error_sum_m{};  // sum over ticks with a goal of |hand - goal|
@@ -66,7 +50,7 @@ class ClosedLoop {
  public:
   // Starts at `q0`; `walk` makes the heel walk (paper exp. 4). Throws on a bad config.
   ClosedLoop(const control::RobotModel& model, const control::ControllerConfig& config,
-             const perception::TrackerSettings& tracking, const Eigen::VectorXd& q0,
+             const perception::TrackerSettings& tracking, LostTargetPolicy lost_policy, const Eigen::VectorXd& q0,
              bool gaze_capsules, const std::optional<robot_sim::WalkCommand>& walk);
 
   // Hands one perception result to the controller at now_ns. Never throws or allocates.
@@ -81,10 +65,13 @@ class ClosedLoop {
   std::vector<std::string> LogColumns(bool with_truth) const;
   void FillRow(LogRow& row, bool with_truth) const;
 
-  const control::Controller& controller() const { return controller_; }
-  control::Controller& controller() { return controller_; }
-  const robot_sim::KinematicSim& sim() const { return sim_; }
-  const Eigen::VectorXd& q_stepped() const { return q_stepped_; }  // q of the last Step
+  const control::Controller& controller() const { return loop_.controller(); }
+  control::Controller& controller() { return loop_.controller(); }
+  const robot_sim::KinematicSim& sim() const { return loop_.sim(); }
+  const Eigen::VectorXd& q_stepped() const { return loop_.q_stepped(); }  // q of the last Step
+  // Self-collision (the model's pairs only: an arm inside a gaze capsule is in the cameras'
+  // view, not in collision, and is measured apart as the virtual distance).
+  const robot_sim::LoopMetrics& loop_metrics() const { return loop_.metrics(); }
   const ClosedLoopMetrics& metrics() const { return metrics_; }
   std::int64_t tick() const { return tick_; }
   std::int64_t t_ns() const { return t_ns_; }
@@ -96,17 +83,12 @@ class ClosedLoop {
   void ApplyLostPolicy(std::size_t hand);
 
   const control::RobotModel& model_;
-  control::Controller controller_;
+  robot_sim::ControlLoop loop_;
   perception::TrackerSettings tracking_;
-  robot_sim::KinematicSim sim_;
-  std::optional<robot_sim::WalkingPattern> walking_;
   LostTargetResponse lost_response_;
-  Eigen::VectorXd q_stepped_;
   std::array<perception::TrackState, control::kNumHands> track_state_{};
   std::array<std::optional<Eigen::Vector3d>, control::kNumHands> p_W_true_{};
   std::array<bool, control::kNumHands> gaze_on_{};
-  control::CollisionReport self_report_;     // the robot's own pairs, every tick
-  control::CollisionReport virtual_report_;  // the added segments' pairs (gaze capsules)
   TargetHandoff last_;  // the latest hand-off, aged at every tick
   bool has_last_ = false;
   std::int64_t tick_ = -1;

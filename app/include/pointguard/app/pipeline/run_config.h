@@ -22,6 +22,7 @@
 #include <string>
 
 #include "pointguard/control/controller.h"
+#include "pointguard/app/pipeline/lost_target.h"
 #include "pointguard/perception/target_perception.h"
 
 namespace pointguard::app {
@@ -30,7 +31,7 @@ struct SimSettings {
   double duration_s = 12.0;        // [s]
   std::uint64_t seed = 1;          // textures and sensor noise
   double noise_sigma = 0.0;        // sensor noise [grey levels]
-  bool walk = false;               // walk 1.5 m forward while pointing (paper exp. 4)
+  bool walk = false;               // walk 0.4 m forward while pointing (paper exp. 4 walks 1.5 m)
   bool occlusion_avoidance = true; // the gaze-line capsules (paper exp. 8)
   int width_px = 640;
   int height_px = 480;
@@ -47,6 +48,7 @@ struct RunConfig {
   perception::TargetPerceptionSettings perception;
   double perception_rate_hz = 10.0;   // [Hz] of the simulated cameras
   double perception_latency_s = 0.06; // [s] capture to result, in lockstep
+  LostTargetPolicy lost_policy = LostTargetPolicy::kHoldLast;  // the file's perception.lost_policy
   DdsSettings dds;
   SimSettings sim;
 };

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <thread>
 
-#include "pointguard/app/spsc_queue.h"
+#include "pointguard/app/runtime/spsc_queue.h"
 
 namespace pointguard::app {
 namespace {

@@ -218,9 +218,9 @@ std::filesystem::path WriteOtherRigDataset(const std::filesystem::path& dir) {
         corners.t_ns = t_ns;
         corners.id = seen.id;
         corners.camera = cam;
-        corners.visibility = seen.visibility == robot_sim::TargetVisibility::kVisible
+        corners.visibility = seen.visibility == datasets::Visibility::kVisible
                                  ? datasets::Visibility::kVisible
-                                 : (seen.visibility == robot_sim::TargetVisibility::kOccluded
+                                 : (seen.visibility == datasets::Visibility::kOccluded
                                         ? datasets::Visibility::kOccluded
                                         : datasets::Visibility::kOutOfView);
         corners.visible_fraction = seen.visible_fraction;

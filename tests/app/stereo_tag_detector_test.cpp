@@ -131,8 +131,8 @@ Accuracy Measure(const RigCase& c, double noise, double blur, int frames) {
     frame.right = view.right.image;
     const StereoDetection detection = detector.Detect(frame);
     for (int t = 0; t < 2; ++t) {
-      if (view.left.targets[t].visibility != robot_sim::TargetVisibility::kVisible ||
-          view.right.targets[t].visibility != robot_sim::TargetVisibility::kVisible) {
+      if (view.left.targets[t].visibility != datasets::Visibility::kVisible ||
+          view.right.targets[t].visibility != datasets::Visibility::kVisible) {
         continue;
       }
       ++a.expected;

@@ -1,5 +1,4 @@
-#include "pointguard/app/runtime/stop_signal.h"
-
+// The recorder survives a stop signal: every row committed before SIGTERM is on disk.
 #include <gtest/gtest.h>
 #include <pthread.h>
 
@@ -10,49 +9,11 @@
 #include "pointguard/app/record/csv_writer.h"
 #include "pointguard/app/runtime/clock.h"
 #include "pointguard/app/runtime/periodic_loop.h"
+#include "pointguard/app/runtime/stop_signal.h"
 #include "support/scratch_dir.h"
 
 namespace pointguard::app {
 namespace {
-
-TEST(StopSignal, SigintAndSigtermSetTheFlag) {
-  for (const int signal_number : {SIGINT, SIGTERM}) {
-    ClearStop();
-    ScopedStopHandlers handlers;
-    ASSERT_FALSE(StopRequested());
-    std::raise(signal_number);
-    EXPECT_TRUE(StopRequested()) << "signal " << signal_number << " must request a stop";
-    EXPECT_EQ(StopSignal(), signal_number);
-  }
-  ClearStop();
-}
-
-TEST(StopSignal, HandlersAreRestoredOnScopeExit) {
-  struct sigaction before {};
-  sigaction(SIGINT, nullptr, &before);
-  {
-    ScopedStopHandlers handlers;
-    struct sigaction during {};
-    sigaction(SIGINT, nullptr, &during);
-    EXPECT_NE(during.sa_handler, before.sa_handler);
-  }
-  struct sigaction after {};
-  sigaction(SIGINT, nullptr, &after);
-  EXPECT_EQ(after.sa_handler, before.sa_handler);
-}
-
-TEST(StopSignalDeathTest, ASecondSignalKillsAStuckRun) {
-  GTEST_FLAG_SET(death_test_style, "threadsafe");
-  EXPECT_EXIT(
-      {
-        ClearStop();
-        ScopedStopHandlers handlers;
-        std::raise(SIGINT);  // first: a clean stop is requested
-        std::raise(SIGINT);  // second: the default action, the process dies
-        std::exit(0);
-      },
-      ::testing::KilledBySignal(SIGINT), "");
-}
 
 // A real-time loop that records every tick is stopped by SIGTERM from another thread: the
 // loop returns, and every row committed before the stop is in the file.

@@ -5,42 +5,22 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <charconv>
 #include <chrono>
 #include <cmath>
-#include <new>
 #include <random>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include "pointguard/app/record/log_row.h"
 #include "pointguard/app/runtime/clock.h"
 #include "pointguard/app/runtime/lockstep_scheduler.h"
 #include "pointguard/app/runtime/periodic_thread.h"
-#include "pointguard/app/spsc_queue.h"
+#include "pointguard/app/runtime/spsc_queue.h"
 #include "pointguard/app/runtime/realtime.h"
-#include "runtime_alloc_counter.h"
-
-// Replaceable global allocation functions: count per thread, then allocate as usual.
-namespace {
-thread_local std::int64_t t_allocations = 0;
-void* CountedAllocate(std::size_t size) {
-  ++t_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-}  // namespace
-void* operator new(std::size_t size) { return CountedAllocate(size); }
-void* operator new[](std::size_t size) { return CountedAllocate(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "support/allocation_counter.h"
 
 namespace pointguard::app {
-namespace testing {
-std::int64_t ThreadAllocations() { return t_allocations; }
-}  // namespace testing
 
 namespace {
 
@@ -139,14 +119,14 @@ TEST(PeriodicLoop, RealTimeTicksDoNotAllocate) {
   std::int64_t previous_deadline = 0;
   bool deadlines_increase = true;
   bool woke_after_deadline = true;
-  const std::int64_t before = testing::ThreadAllocations();
+  const std::int64_t before = ::pointguard::testing::ThreadAllocations();
   loop.Run([&](const TickInfo& tick) {
     deadlines_increase = deadlines_increase && tick.deadline_ns > previous_deadline;
     woke_after_deadline = woke_after_deadline && tick.wake_ns >= tick.deadline_ns;
     previous_deadline = tick.deadline_ns;
     return true;
   });
-  allocations_in_ticks = testing::ThreadAllocations() - before;
+  allocations_in_ticks = ::pointguard::testing::ThreadAllocations() - before;
   EXPECT_EQ(allocations_in_ticks, 0) << "the loop must not allocate per tick";
   EXPECT_EQ(loop.stats().ticks, 50);
   EXPECT_TRUE(deadlines_increase);
@@ -253,9 +233,13 @@ std::string RunMiniatureLoop(std::int64_t latency_ns) {
   std::normal_distribution<double> noise(0.0, 0.002);  // [m]
   std::vector<double> measured;                        // by frame index
   double target = 0.0, x = 0.0;                        // [m]
-  LogRow row(4);
   std::string log;
-  std::vector<char> line(row.MaxLineChars());
+  // Each value as the shortest text that parses back to it: equal text is equal bits.
+  const auto append = [&log](auto value, char end) {
+    char text[32];
+    log.append(text, std::to_chars(text, text + sizeof text, value).ptr);
+    log.push_back(end);
+  };
   for (LockstepEvent e; schedule.Next(&e);) {
     const double t = static_cast<double>(e.t_ns) * 1e-9;
     switch (e.kind) {
@@ -267,12 +251,10 @@ std::string RunMiniatureLoop(std::int64_t latency_ns) {
         break;
       case LockstepEvent::Kind::kControlTick:
         x += 8.0 * (target - x) * 0.005;
-        row.Clear();
-        row.Set(0, e.t_ns);
-        row.Set(1, e.index);
-        row.Set(2, x);
-        row.Set(3, target);
-        log.append(line.data(), row.FormatCsv(line.data()));
+        append(e.t_ns, ',');
+        append(e.index, ',');
+        append(x, ',');
+        append(target, '\n');
         break;
     }
   }
