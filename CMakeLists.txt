@@ -7,7 +7,7 @@ set(CMAKE_CXX_FLAGS_RELWITHDEBINFO_INIT "-O2 -g1 -DNDEBUG")
 project(pointguard VERSION 0.1.0 LANGUAGES C CXX)
 
 # Collision-avoiding whole-body pointing for humanoids, after Sugiura et al. (ASIMO).
-# One library per top-level folder; dependencies point downward only (ARCHITECTURE.md):
+# One library per top-level folder; dependencies point downward only (docs/architecture.md):
 #   control <- robot_sim <- app;  calibration <- datasets <- perception <- app.
 
 option(POINTGUARD_WERROR "Treat compiler warnings as errors" OFF)

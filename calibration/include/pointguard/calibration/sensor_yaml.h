@@ -1,5 +1,5 @@
 #pragma once
-// ASL/EuRoC camera sensor.yaml files (the layout in ARCHITECTURE.md):
+// ASL/EuRoC camera sensor.yaml files (the layout in docs/architecture.md):
 //   sensor_type: camera, comment, T_BS {cols: 4, rows: 4, data: [16 row-major]}, rate_hz,
 //   resolution: [w, h], camera_model: pinhole, intrinsics: [fu, fv, cu, cv],
 //   distortion_model: radial-tangential, distortion_coefficients: [k1, k2, p1, p2]

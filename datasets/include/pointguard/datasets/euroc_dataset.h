@@ -1,5 +1,5 @@
 #pragma once
-// Stereo datasets in the ASL/EuRoC layout (ARCHITECTURE.md "Files"):
+// Stereo datasets in the ASL/EuRoC layout (docs/architecture.md "Files"):
 //
 //   DATASET/mav0/cam0/sensor.yaml        camera in B, intrinsics, radial-tangential distortion
 //   DATASET/mav0/cam0/data.csv           "#timestamp [ns],filename"

@@ -1,30 +1,11 @@
 #pragma once
-// The controller's parameters for pointing at AprilTag cards that the robot's own cameras
-// track (paper experiments 6 and 8), derived from the cards and the rig rather than guessed.
-//
-// A pointing hand aims at its tag but must not cover it: the tag is the robot's only way of
-// knowing where the target is. Occlusion avoidance keeps the arms out of a gaze capsule from
-// the camera (the midpoint of the stereo pair) to each goal. For that capsule to keep the
-// tag detectable from both eyes it must hold every line of sight from either camera centre to
-// any point of the printed tag: with eyes within b/2 of the capsule's start and the tag
-// within r_tag of its end, every such line stays within max(b/2, r_tag) of the axis (the
-// distance to the axis is a convex combination of the two ends' distances), and the end cap
-// holds the tag itself. So
-//
-//   gaze_radius  = max(b/2, r_tag) + kGazeTrackingMarginM
-//   gaze_margin  = 0   the capsule runs up to the goal (its cap covers the card)
-//   grasp_radius = 0   a pointing hand never grasps: the capsule never switches off
-//
-// r_tag is the half-diagonal of the family's whole bitmap (for tag36h11 the black border and
-// the white ring around it, which the quad detector needs as much as the black square). The hand then stops where
-// its capsule meets the gaze capsule, beside the card's view cone, pointing at the tag: the
-// collision-avoidance controller (paper Eq. 2-7) reaches for the target in its nullspace,
-// which slides the hand along the capsule to the point nearest the target.
-//
-// Head-mounted cameras (sim) also keep the upper body upright (no torso lean or shift): the
-// arc targets lie beyond the arms' reach, and leaning towards them carries the cameras up to
-// 0.17 m closer, where the two cards no longer fit in the 55 degree vertical view; a target
-// out of view is lost like a hidden one.
+// The controller's parameters for pointing at AprilTag cards the robot's own cameras track
+// (paper experiments 6 and 8), derived from the cards and the rig. The gaze capsule must hold
+// every line of sight from either eye (b/2 from its start) to the printed tag (r_tag, the
+// half-diagonal of its whole bitmap), so that the hand stops beside the card's view cone:
+//   gaze_radius = max(b/2, r_tag) + kGazeTrackingMarginM,  gaze_margin = grasp_radius = 0.
+// Head-mounted cameras also keep the torso upright: leaning towards far targets loses the cards
+// from view.
 #include <filesystem>
 
 #include "pointguard/calibration/camera_model.h"
