@@ -5,7 +5,9 @@
 // up there) and counts per thread; a binary that uses this header compiles that file in.
 #include <cstdint>
 
+#ifdef EIGEN_RUNTIME_NO_MALLOC  // the suites of Eigen code (control and above); runtime has no Eigen
 #include <Eigen/Core>
+#endif
 
 namespace pointguard::testing {
 
