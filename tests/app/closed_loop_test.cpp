@@ -19,7 +19,7 @@ TEST(ClosedLoop, TheGoalFollowsTheTracksPredictionAtEveryTickUntilTheHorizon) {
   const control::ControllerConfig config = control::ControllerConfig::FromModel(model);
   perception::TrackerSettings tracking;
   tracking.max_coast_sigma_m = 1e9;  // the time bounds alone (the sigma bound: below)
-  ClosedLoop loop(model, config, tracking, model.rest_configuration(), false, std::nullopt);
+  ClosedLoop loop(model, config, tracking, LostTargetPolicy::kHoldLast, model.rest_configuration(), false, std::nullopt);
 
   const Vector3d p0(0.30, -0.20, 0.90), v(0.0, 0.10, -0.05);  // m, m/s, in F = W
   TargetHandoff handoff;
@@ -60,7 +60,7 @@ TEST(ClosedLoop, ATargetWhosePredictionIsNoLongerTrustedIsHandedOnAsLost) {
       robot_sim::LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
   const control::ControllerConfig config = control::ControllerConfig::FromModel(model);
   const perception::TrackerSettings tracking;  // the default bound
-  ClosedLoop loop(model, config, tracking, model.rest_configuration(), false, std::nullopt);
+  ClosedLoop loop(model, config, tracking, LostTargetPolicy::kHoldLast, model.rest_configuration(), false, std::nullopt);
   TargetHandoff handoff;
   handoff.has_track[0] = true;
   perception::TargetTrack& track = handoff.tracks[0];

@@ -6,9 +6,10 @@
 // State per target: p_BT, v_BT in B; white-acceleration process noise. A sighting enters
 // with its own covariance (from the stereo fit), floored. States, by the age since the last
 // accepted sighting: tracking (age <= coast_after_s), coasting (extrapolated, up to
-// lost_after_s), lost (the consumer applies lost_policy). A target the latest frame did not
-// sight is a prediction (visible false) and is lost as soon as its position sigma exceeds
-// max_coast_sigma_m: a guess centimetres off is never handed on as a target.
+// lost_after_s), lost (what a lost target means is the consumer's decision: the app's
+// LostTargetPolicy). A target the latest frame did not sight is a prediction (visible false)
+// and is lost as soon as its position sigma exceeds max_coast_sigma_m: a guess centimetres off
+// is never handed on as a target.
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -23,16 +24,6 @@ namespace pointguard::perception {
 
 enum class TrackState { kTracking, kCoasting, kLost };
 std::string_view TrackStateName(TrackState state);  // "tracking" | "coasting" | "lost"
-
-// What the controller does with a lost target.
-enum class LostTargetPolicy {
-  kHoldLast,      // keep pointing at the last estimate (velocity zero): the default, because a
-                  // vision drop-out then moves nothing the operator did not see move
-  kReturnToRest,  // bring that hand back to its rest posture
-};
-std::string_view LostTargetPolicyName(LostTargetPolicy policy);  // "hold_last" | "return_to_rest"
-// Throws std::invalid_argument naming the value for anything but those two names.
-LostTargetPolicy ParseLostTargetPolicy(std::string_view name);
 
 struct TrackerSettings {
   double acceleration_noise = 3.0;    // sqrt of the white-acceleration PSD [m/s^2/sqrt(Hz)]
@@ -50,7 +41,6 @@ struct TrackerSettings {
   // the second (a target that jumped, e.g. stepped back), before reacquire_after_rejections.
   double reacquire_agreement_m = 0.02;
   double max_extrapolation_s = 0.25;  // predictions never extrapolate further past a sighting [s]
-  LostTargetPolicy lost_policy = LostTargetPolicy::kHoldLast;
 };
 
 // Throws std::invalid_argument naming the field and value when a setting is out of range.
@@ -87,7 +77,6 @@ struct TrackedTarget {
   double age_s = 0;      // since the last accepted sighting [s]
   double position_sigma_m = 0;  // sqrt(trace(covariance_p_BT)) [m]
   std::int64_t stamp_ns = 0;
-  LostTargetPolicy lost_policy = LostTargetPolicy::kHoldLast;
 };
 
 // Pure: the track seen at t_ns. Allocation-free (callable from the control thread).
