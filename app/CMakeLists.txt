@@ -16,6 +16,8 @@ endforeach()
 
 # DDS: IDL generation and the Cyclone DDS bridge (app/dds/dds.cmake adds to pointguard_app).
 include(${CMAKE_CURRENT_SOURCE_DIR}/dds/dds.cmake OPTIONAL)
+# The run viewer's page: three.js bundled at build time (app/view/view.cmake adds to pointguard_app).
+include(${CMAKE_CURRENT_SOURCE_DIR}/view/view.cmake)
 
 # Each file in commands/ registers one subcommand from a static initialiser, so they are
 # compiled into the executable itself (a static library would drop them at link time).

@@ -78,6 +78,8 @@ const bool kRegistered = pointguard::app::RegisterCommand(
       cmd.add_flag("--no-realtime", opts->no_realtime,
                    "do not ask for SCHED_FIFO and mlockall (by default both are tried and the "
                    "node says whether they were granted)");
+      cmd.add_flag("--no-visualization{false}", opts->node.visualization,
+                   "do not publish rt/robot_description, rt/tf, rt/tf_static and rt/pointguard/markers");
       pointguard::app::dds::AddDdsOptions(cmd, opts->dds);
       return [opts] {
         using namespace pointguard::app;

@@ -3,7 +3,11 @@
 //     with the publisher thread polling (default) and woken by each push;
 //   - delivery over 10 s at 200 Hz to a subscriber in another process, goal >= 99.5 %;
 //   - the one-way latency median (stamp before the push -> take in the other process),
-//     beside ddsperf's ping/pong figure (round trip / 2) measured in the same run.
+//     beside ddsperf's ping/pong figure (round trip / 2) measured in the same run;
+//   - the 200 Hz control loop (the humanoid's controller on the simulated robot, as control-node
+//     runs it) with the visualisation topics off and on, side by side: deadline misses, the
+//     tick's work (step + pushes) and the visualisation push alone, and the rates of rt/tf and
+//     rt/pointguard/markers seen by a subscriber in another process.
 // The subscriber is this binary re-executed with --subscriber-child, so no process forks
 // with Cyclone DDS threads running.
 #include <benchmark/benchmark.h>
@@ -15,6 +19,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <memory>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -25,7 +31,16 @@
 
 #include "pointguard/app/dds/endpoints.h"
 #include "pointguard/app/dds/state_publisher.h"
+#include "pointguard/app/dds/controller_samples.h"
 #include "pointguard/app/dds/topics.h"
+#include "pointguard/app/dds/visualization_publisher.h"
+#include "pointguard/app/runtime/periodic_thread.h"
+#include "pointguard/control/controller.h"
+#include "pointguard/robot_sim/kinematic_sim.h"
+#include "pointguard/robot_sim/robot_model_file.h"
+#include "std_msgs/msg/String.h"
+#include "tf2_msgs/msg/TFMessage.h"
+#include "visualization_msgs/msg/MarkerArray.h"
 
 namespace {
 
@@ -234,6 +249,124 @@ void BM_DdsperfPingPong200Hz(benchmark::State& state) {
 }
 BENCHMARK(BM_DdsperfPingPong200Hz)->Iterations(1)->Unit(benchmark::kMillisecond);
 
+// --viz-subscriber-child DOMAIN SECONDS: counts rt/tf and rt/pointguard/markers samples (and
+// whether rt/robot_description arrived) for SECONDS, as RViz2 would subscribe, then prints
+// "tf=N markers=M description=D".
+int RunVisualizationSubscriberChild(std::uint32_t domain, double seconds) {
+  Participant participant(domain, ResolveDomainConfig(kLoopbackXml, nullptr));
+  auto reader = [&](const dds_topic_descriptor_t* descriptor, std::string_view topic, bool latched) {
+    dds_qos_t* qos = CreateRos2Qos();
+    if (latched) {
+      dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
+    }
+    const dds_entity_t t = dds_create_topic(participant.handle(), descriptor, std::string(topic).c_str(), qos, nullptr);
+    const dds_entity_t r = dds_create_reader(participant.handle(), t, qos, nullptr);
+    dds_delete_qos(qos);
+    return r;
+  };
+  const dds_entity_t tf = reader(&tf2_msgs_msg_dds__TFMessage__desc, kTfTopic, false);
+  const dds_entity_t markers = reader(&visualization_msgs_msg_dds__MarkerArray__desc, kMarkersTopic, false);
+  const dds_entity_t description = reader(&std_msgs_msg_dds__String__desc, kRobotDescriptionTopic, true);
+  std::size_t counts[3] = {0, 0, 0};
+  const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+  while (Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const dds_entity_t readers[3] = {tf, markers, description};
+    for (int k = 0; k < 3; ++k) {
+      void* loans[32] = {nullptr};
+      dds_sample_info_t infos[32];
+      const dds_return_t n = dds_take(readers[k], loans, infos, 32, 32);
+      for (dds_return_t i = 0; i < n; ++i) counts[k] += infos[i].valid_data ? 1 : 0;
+      if (n > 0) dds_return_loan(readers[k], loans, n);
+    }
+  }
+  std::printf("tf=%zu markers=%zu description=%zu\n", counts[0], counts[1], counts[2]);
+  return 0;
+}
+
+// The 200 Hz control loop as control-node runs it (PeriodicThread, SCHED_FIFO when permitted,
+// the humanoid's controller stepping the simulated robot towards moving goals, JointState and
+// CollisionStatus pushed every tick) for 10 s, with the visualisation publisher off (arg 0) or
+// on (arg 1) and a subscriber process reading rt/tf and rt/pointguard/markers.
+void BM_ControlLoopVisualization(benchmark::State& state) {
+  const bool visualization = state.range(0) == 1;
+  const std::uint32_t domain = ClaimDomainId();
+  const pointguard::control::RobotModel model =
+      pointguard::robot_sim::LoadRobotModel(pointguard::robot_sim::DefaultRobotModelPath());
+  const auto config = pointguard::control::ControllerConfig::FromModel(model);
+  pointguard::control::Controller controller(model, config);
+  controller.SetGazeCapsulesEnabled(true);
+  pointguard::robot_sim::KinematicSim sim(model, config.dt);
+  sim.Reset(model.rest_configuration());
+  Participant participant(domain, ResolveDomainConfig(kLoopbackXml, nullptr));
+  StatePublisherConfig pc;
+  pc.joint_names = pointguard::app::dds::JointNames(model);
+  pc.segment_names = pointguard::app::dds::SegmentNames(controller.world());
+  pc.publish_targets = false;
+  StatePublisher publisher(participant, pc);
+  const auto viz = visualization ? MakeVisualizationPublisher(participant, controller, pointguard::app::view::HeadCameraMount(model))
+                                 : nullptr;
+  constexpr int kTicks = 2000;  // 10 s
+  Child subscriber({g_self, "--viz-subscriber-child", std::to_string(domain), "11.5"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // discovery
+  std::vector<double> work_ns, viz_ns;
+  work_ns.reserve(kTicks);
+  viz_ns.reserve(kTicks);
+  JointStateSample joint_state;
+  CollisionStatusSample collision;
+  auto visual = std::make_unique<VisualizationSample>();
+  pointguard::app::LoopStats loop;
+  for (auto _ : state) {
+    pointguard::app::LoopOptions lo;
+    lo.period_ns = 5'000'000;
+    lo.max_ticks = kTicks;
+    pointguard::app::PeriodicThread thread(lo, {}, [&](const pointguard::app::TickInfo& tick) {
+      const auto t0 = Clock::now();
+      const double t = 0.005 * static_cast<double>(tick.tick);
+      controller.SetTarget(pointguard::control::Hand::kRight, {0.35, -0.05 + 0.15 * std::sin(0.8 * t), 0.9 + 0.1 * std::cos(0.8 * t)});
+      controller.SetTarget(pointguard::control::Hand::kLeft, {0.35, 0.05 - 0.15 * std::sin(0.8 * t), 0.9 - 0.1 * std::cos(0.8 * t)});
+      const auto& result = controller.Step(sim.q());
+      sim.Integrate(result.qdot);
+      const std::int64_t stamp = WallClockNs();
+      pointguard::app::dds::FillJointState(sim.q(), sim.qdot(), stamp, &joint_state);
+      publisher.PushJointState(joint_state);
+      pointguard::app::dds::FillCollisionStatus(result, controller.kinematics().X_BW(), stamp, &collision);
+      publisher.PushCollisionStatus(collision);
+      const auto t1 = Clock::now();
+      if (viz) {
+        FillVisualization(controller, controller.kinematics().q(), stamp, {}, visual.get());
+        viz->PushState(*visual);
+      }
+      const auto t2 = Clock::now();
+      work_ns.push_back(std::chrono::duration<double, std::nano>(t2 - t0).count());
+      if (viz) viz_ns.push_back(std::chrono::duration<double, std::nano>(t2 - t1).count());
+      return true;
+    });
+    thread.Join();
+    loop = thread.stats();
+  }
+  const std::string report = subscriber.Finish(std::chrono::seconds(20));
+  std::smatch m;
+  const bool counted = std::regex_search(report, m, std::regex("tf=([0-9]+) markers=([0-9]+) description=([0-9]+)"));
+  state.counters["deadline_misses"] = static_cast<double>(loop.deadline_misses);
+  state.counters["lateness_p99_us"] = 1e-3 * static_cast<double>(loop.lateness.p99_ns());
+  state.counters["tick_work_median_us"] = 1e-3 * Quantile(work_ns, 0.5);
+  state.counters["tick_work_p99_us"] = 1e-3 * Quantile(work_ns, 0.99);
+  state.counters["viz_push_median_us"] = 1e-3 * Quantile(viz_ns, 0.5);
+  state.counters["viz_push_p99_us"] = 1e-3 * Quantile(viz_ns, 0.99);
+  if (counted) {
+    state.counters["tf_hz"] = std::stod(m[1]) / 10.0;  // the loop's 10 s
+    state.counters["markers_hz"] = std::stod(m[2]) / 10.0;
+    state.counters["description"] = std::stod(m[3]);
+  }
+  if (viz) {
+    const VisualizationStats st = viz->stats();
+    state.counters["write_errors"] = static_cast<double>(st.write_errors);
+  }
+}
+BENCHMARK(BM_ControlLoopVisualization)->ArgName("viz")->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -241,6 +374,9 @@ int main(int argc, char** argv) {
   if (argc == 5 && std::strcmp(argv[1], "--subscriber-child") == 0) {
     return RunSubscriberChild(static_cast<std::uint32_t>(std::stoul(argv[2])),
                               std::stoul(argv[3]), std::stod(argv[4]));
+  }
+  if (argc == 4 && std::strcmp(argv[1], "--viz-subscriber-child") == 0) {
+    return RunVisualizationSubscriberChild(static_cast<std::uint32_t>(std::stoul(argv[2])), std::stod(argv[3]));
   }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

@@ -104,6 +104,12 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
   publisher_config.segment_names = SegmentNames(controller.world());
   publisher_config.publish_targets = false;  // the perception node owns them
   StatePublisher publisher(participant, std::move(publisher_config));
+  const std::unique_ptr<VisualizationPublisher> visualization =
+      options.visualization ? MakeVisualizationPublisher(participant, controller,
+                                                         fixed_rig ? view::FixedCameraMount(model, fixed_rig->rig)
+                                                                   : view::HeadCameraMount(model))
+                            : nullptr;
+  VisualizationSample visual;
   InputSubscriber input(participant, options.gate);
   std::fprintf(log, "control-node: %s, %d joints, domain %u, %s, lost targets: %s, occlusion avoidance %s\n",
                model_path.c_str(), model.num_joints(), options.domain_id, Describe(options.config).c_str(),
@@ -173,6 +179,7 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
     if (tick.tick == 0) events.TryPush({NodeEvent::Kind::kStarted, 0});
     const std::int64_t now_ns = WallClockNs();
     while (input.TryPopTargets(&frame)) {
+      if (visualization) visualization->PushTargets(frame);
       for (std::uint32_t i = 0; i < frame.count; ++i) {
         const TargetSample& target = frame.targets[i];
         HandInput& hand = hands[static_cast<std::size_t>(target.hand)];
@@ -232,6 +239,10 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
     publisher.PushJointState(joint_state);
     FillCollisionStatus(result, controller.kinematics().X_BW(), stamp_ns, &collision);
     publisher.PushCollisionStatus(collision);
+    if (visualization) {  // the stepped q, as the world's primitives
+      FillVisualization(controller, controller.kinematics().q(), stamp_ns, {}, &visual);
+      visualization->PushState(visual);
+    }
     ++report.ticks;
     const bool keep_going = max_ticks < 0 || report.ticks < max_ticks;
     if (!keep_going) done.store(true, std::memory_order_release);
@@ -270,6 +281,7 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
   report.realtime = control_thread.realtime();
   report.input = input.stats();
   report.published = publisher.stats();
+  if (visualization) report.visualization = visualization->stats();
   return report;
 }
 
@@ -306,6 +318,11 @@ void PrintControlNodeReport(const ControlNodeReport& report, std::FILE* out) {
                static_cast<unsigned long long>(report.published.joint_states_written),
                static_cast<unsigned long long>(report.published.collision_written),
                static_cast<unsigned long long>(report.published.dropped));
+  std::fprintf(out, "control-node: visualization robot_description+tf_static=%llu tf=%llu markers=%llu write_errors=%llu\n",
+               static_cast<unsigned long long>(report.visualization.static_written),
+               static_cast<unsigned long long>(report.visualization.tf_written),
+               static_cast<unsigned long long>(report.visualization.markers_written),
+               static_cast<unsigned long long>(report.visualization.write_errors));
   std::fflush(out);
 }
 

@@ -12,6 +12,7 @@
 #include "pointguard/app/record/replay.h"
 #include "pointguard/app/record/summary.h"
 #include "pointguard/app/runtime/stop_signal.h"
+#include "pointguard/app/view/run_view.h"
 
 namespace pointguard::app {
 namespace {
@@ -74,6 +75,9 @@ int RunClosedLoopDemo(const DemoOptions& options, std::ostream& console) {
   console << "demo: experiment 6, vision in the loop: two tags on counter-clockwise arcs, occlusion avoidance on\n";
   const nlohmann::json main = RunPipeline(on, console);
   PrintRunSummary(main, console);
+  view::ViewOptions view_options;
+  view_options.run_dir = options.out;
+  const view::ViewReport page = view::WriteRunView(view_options);
 
   nlohmann::json demo;
   demo["occlusion_avoidance_on"] = Side(main);
@@ -147,6 +151,7 @@ int RunClosedLoopDemo(const DemoOptions& options, std::ostream& console) {
   console << std::setprecision(3) << "demo: " << (ok ? "PASS" : "FAIL (" + failed + ")") << " in " << wall_s << " s: ";
   for (std::size_t i = 0; i < checks.size(); ++i) console << (i ? ", " : "") << checks[i].what;
   console << "\n  " << options.out << "/stereo.mp4, fig7.png, targets.png, hand_error.png, summary.json, demo.json\n";
+  console << "  " << page.path.string() << ": the run in 3-D, open it in a browser\n";
   return ok ? 0 : 1;
 }
 

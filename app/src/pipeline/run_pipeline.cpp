@@ -18,6 +18,7 @@
 #include "pointguard/app/dds/controller_samples.h"
 #include "pointguard/app/dds/domain.h"
 #include "pointguard/app/dds/state_publisher.h"
+#include "pointguard/app/dds/visualization_publisher.h"
 #include "pointguard/app/pipeline/annotate.h"
 #include "pointguard/app/pipeline/closed_loop.h"
 #include "pointguard/app/pipeline/perception_stage.h"
@@ -357,6 +358,8 @@ class Recorder {
 struct DdsBridge {
   std::unique_ptr<dds::Participant> participant;
   std::unique_ptr<dds::StatePublisher> publisher;
+  std::unique_ptr<dds::VisualizationPublisher> visualization;  // RViz2, Foxglove
+  dds::VisualizationSample visual;
   std::string description;
   dds::JointStateSample joint_state;
   dds::CollisionStatusSample collision;
@@ -371,6 +374,8 @@ struct DdsBridge {
     pc.joint_names = dds::JointNames(s.model);
     pc.segment_names = dds::SegmentNames(controller.world());
     publisher = std::make_unique<dds::StatePublisher>(*participant, pc);
+    visualization = dds::MakeVisualizationPublisher(*participant, controller, s.world ? view::HeadCameraMount(s.model)
+                                                                            : view::FixedCameraMount(s.model, s.perception->rig()));
   }
   // The control thread, every tick: never blocks.
   void PushState(const ClosedLoop& loop) {
@@ -380,6 +385,8 @@ struct DdsBridge {
     publisher->PushJointState(joint_state);
     dds::FillCollisionStatus(loop.controller().result(), loop.controller().kinematics().X_BW(), stamp, &collision);
     publisher->PushCollisionStatus(collision);
+    dds::FillVisualization(loop.controller(), loop.q_stepped(), stamp, loop.truth(), &visual);
+    visualization->PushState(visual);
   }
   // The perception thread, every frame.
   void PushTargets(const PerceptionResult& result, const Eigen::Isometry3d& X_BW) {
@@ -399,16 +406,19 @@ struct DdsBridge {
       out.stamp_ns = targets.stamp_ns - static_cast<std::int64_t>(1e9 * std::min(out.stale_age, 1e9));
     }
     publisher->PushTargets(targets);
+    visualization->PushTargets(targets);
   }
   nlohmann::json Json() const {
     if (!publisher) return {{"enabled", false}};
     const dds::StatePublisherStats st = publisher->stats();
     return {{"enabled", true}, {"network", description}, {"joint_states_written", st.joint_states_written},
             {"collision_written", st.collision_written}, {"targets_written", st.targets_written},
-            {"dropped", st.dropped}, {"write_errors", st.write_errors}};
+            {"dropped", st.dropped}, {"write_errors", st.write_errors},
+            {"tf_written", visualization->stats().tf_written}, {"markers_written", visualization->stats().markers_written}};
   }
   void Close() {
     if (publisher) publisher->Flush(200 * kNsPerMillisecond);
+    visualization.reset();
     publisher.reset();
     participant.reset();
   }

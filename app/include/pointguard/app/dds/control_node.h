@@ -25,6 +25,7 @@
 #include "pointguard/app/dds/domain.h"
 #include "pointguard/app/dds/input_subscriber.h"
 #include "pointguard/app/dds/state_publisher.h"
+#include "pointguard/app/dds/visualization_publisher.h"
 #include "pointguard/app/dds/target_gate.h"
 #include "pointguard/app/runtime/periodic_loop.h"
 #include "pointguard/app/runtime/realtime.h"
@@ -52,6 +53,7 @@ struct ControlNodeOptions {
   // defaults are `run --dataset`'s. Empty: no rig (the head's camera point, when capsules are on).
   std::filesystem::path calibration;
   RealtimeOptions realtime;     // SCHED_FIFO and mlockall of the control thread, when permitted
+  bool visualization = true;    // rt/robot_description, rt/tf, rt/tf_static, rt/pointguard/markers
 };
 
 // What a run did. Invariants: ticks == loop.ticks; ticks == published.joint_states_written +
@@ -70,6 +72,7 @@ struct ControlNodeReport {
   RealtimeReport realtime;            // what SCHED_FIFO / mlockall were granted
   InputSubscriberStats input;
   StatePublisherStats published;
+  VisualizationStats visualization;
 };
 
 // Runs until the duration ends or a stop is requested; logs events to `log`.

@@ -86,6 +86,7 @@ class ClosedLoop {
   const robot_sim::KinematicSim& sim() const { return sim_; }
   const Eigen::VectorXd& q_stepped() const { return q_stepped_; }  // q of the last Step
   const ClosedLoopMetrics& metrics() const { return metrics_; }
+  const std::array<std::optional<Eigen::Vector3d>, control::kNumHands>& truth() const { return p_W_true_; }
   std::int64_t tick() const { return tick_; }
   std::int64_t t_ns() const { return t_ns_; }
   // The track state of each hand at the last delivery (kLost before the first).
