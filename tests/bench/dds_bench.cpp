@@ -282,6 +282,17 @@ int RunVisualizationSubscriberChild(std::uint32_t domain, double seconds) {
     }
   }
   std::printf("tf=%zu markers=%zu description=%zu\n", counts[0], counts[1], counts[2]);
+  // The type each writer announced, as a ROS 2 node discovers it.
+  const dds_entity_t publications = dds_create_reader(participant.handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  void* loans[64] = {nullptr};
+  dds_sample_info_t infos[64];
+  const dds_return_t n = dds_read(publications, loans, infos, 64, 64);
+  for (dds_return_t i = 0; i < n; ++i) {
+    const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(loans[i]);
+    if (infos[i].valid_data) std::printf("writer %s %s\n", e->topic_name, e->type_name);
+  }
+  if (n > 0) dds_return_loan(publications, loans, n);
   return 0;
 }
 

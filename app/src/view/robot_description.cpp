@@ -68,9 +68,9 @@ const char* MaterialOf(std::string_view segment) {
 }  // namespace
 
 Eigen::Vector3d RollPitchYaw(const Eigen::Matrix3d& R) {
-  const double sin_pitch = std::clamp(-R(2, 0), -1.0, 1.0);
-  const double pitch = std::asin(sin_pitch);
-  if (std::abs(sin_pitch) > 1.0 - 1e-12) {  // gimbal lock: roll and yaw share an axis, roll = 0
+  const double cos_pitch = std::hypot(R(0, 0), R(1, 0));
+  const double pitch = std::atan2(-R(2, 0), cos_pitch);  // well conditioned at +-90 degrees, unlike asin
+  if (cos_pitch < 1e-10) {  // gimbal lock: roll and yaw turn about one axis; roll = 0
     return {0.0, pitch, std::atan2(-R(0, 1), R(1, 1))};
   }
   return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};

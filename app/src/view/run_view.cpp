@@ -31,6 +31,7 @@ namespace {
 namespace fs = std::filesystem;
 constexpr float kNanF = std::numeric_limits<float>::quiet_NaN();
 constexpr std::uint8_t kHidden = 3;  // zone value of a disabled segment
+constexpr double kPrimQuantumM = 1e-4;  // [m] of an int16 position
 
 // Typed arrays appended to one little-endian blob, each aligned to its element size.
 class Blob {
@@ -321,7 +322,16 @@ ViewReport WriteRunView(const ViewOptions& options) {
   blob.Add("d", "f32", d);
   blob.Add("f", "f32", f);
   blob.Add("F", "f32", F);
-  blob.Add("prims", "f32", prims);
+  // Positions as int16 of 0.1 mm when every one is within 3.2 m of W's origin (half the page of
+  // float32, which loads in half the time), else float32.
+  const bool quantised = std::all_of(prims.begin(), prims.end(), [](float v) { return std::abs(v) < 3.2f; });
+  if (quantised) {
+    std::vector<std::int16_t> quanta(prims.size());
+    for (std::size_t i = 0; i < prims.size(); ++i) quanta[i] = static_cast<std::int16_t>(std::lround(prims[i] / kPrimQuantumM));
+    blob.Add("prims", "i16", quanta);
+  } else {
+    blob.Add("prims", "f32", prims);
+  }
   blob.Add("closest", "f32", closest);
   blob.Add("goal", "f32", goal_out);
   blob.Add("truth", "f32", truth_out);
@@ -342,6 +352,7 @@ ViewReport WriteRunView(const ViewOptions& options) {
                          {"segments", segments},
                          {"primitives", primitives},
                          {"prim_stride", stride},
+                         {"prim_scale", quantised ? kPrimQuantumM : 1.0},
                          {"pairs", pairs},
                          {"closest_checked", result.closest_checked},
                          {"closest_mismatches", result.closest_mismatches},

@@ -28,8 +28,9 @@ function parseFragment(hash) {
 function formatMm(d) { return Number.isFinite(d) ? `${(1e3 * d).toFixed(1)} mm` : '-'; }
 
 async function main() {
-  const hook = (window.pointguardView = { ready: false });
+  const hook = (window.pointguardView = { ready: false, phasesMs: { script: performance.now() } });
   const { meta, arrays } = await loadRun(document);
+  hook.phasesMs.data = performance.now();
   const view = document.getElementById('view');
   const scene = new RunScene(view, meta, arrays);
   const plots = new Fig7Plots(document.getElementById('plots'), meta, arrays, (t) => seek(t));
@@ -129,9 +130,11 @@ async function main() {
     requestAnimationFrame(frame);
   };
 
+  hook.phasesMs.scene = performance.now();
   layout();
   applyFragment();
   draw();
+  hook.phasesMs.firstFrame = performance.now();
   dirty = false;
   Object.assign(hook, {
     ready: true,

@@ -103,6 +103,7 @@ export class RunScene {
     const zones = arrays.zones;
     const S = meta.segments.length;
     const P = arrays.prims;
+    const q = meta.prim_scale;  // metres per stored unit (int16 of 0.1 mm, or float32 of 1 m)
     for (const prim of this.primitives) {
       const { spec, group, parts, robot } = prim;
       const zone = zones[i * S + spec.segment];
@@ -110,12 +111,12 @@ export class RunScene {
       if (!group.visible) continue;
       const material = robot ? this.zoneMaterials[zone] : this.virtualMaterial;
       const o = base + spec.offset;
-      const a = this._tmpA.set(P[o], P[o + 1], P[o + 2]);
+      const a = this._tmpA.set(P[o] * q, P[o + 1] * q, P[o + 2] * q);
       parts[0].position.copy(a);
       parts[0].scale.setScalar(spec.radius);
       parts[0].material = material;
       if (!spec.capsule) continue;
-      const b = this._tmpB.set(P[o + 3], P[o + 4], P[o + 5]);
+      const b = this._tmpB.set(P[o + 3] * q, P[o + 4] * q, P[o + 5] * q);
       parts[1].position.copy(b);
       parts[1].scale.setScalar(spec.radius);
       parts[1].material = material;

@@ -137,9 +137,20 @@ TEST(RobotDescription, AFrameNameALinkAlreadyHasIsLeftOut) {
   d.name = "two_links";
   d.base = "base";
   d.upper_body = "arm";
-  d.joints = {{.name = "base", .parent = "", .type = control::JointType::kPrismatic, .axis = Eigen::Vector3d::UnitX(),
-               .lower = -1, .upper = 1, .velocity = 1, .group = "heel"},
-              {.name = "arm", .parent = "base", .lower = -1, .upper = 1, .velocity = 1, .group = "arm"}};
+  auto joint = [](const char* name, const char* parent, control::JointType type, const char* group) {
+    control::JointDescription j;
+    j.name = name;
+    j.parent = parent;
+    j.type = type;
+    j.axis = Eigen::Vector3d::UnitX();
+    j.lower = -1;
+    j.upper = 1;
+    j.velocity = 1;
+    j.group = group;
+    return j;
+  };
+  d.joints = {joint("base", "", control::JointType::kPrismatic, "heel"),
+              joint("arm", "base", control::JointType::kRevolute, "arm")};
   d.segments = {{"link", "arm", {control::Primitive::MakeCapsule({Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 0.3), 0.05})}},
                 {"stub", "base", {control::Primitive::MakeSphere({Eigen::Vector3d::Zero(), 0.1})}}};
   d.points = {{"arm", "arm", Eigen::Vector3d(0, 0, 0.3)}, {"tip", "arm", Eigen::Vector3d(0, 0, 0.35)}};

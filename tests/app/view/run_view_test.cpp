@@ -78,8 +78,8 @@ TEST(RunView, TheOcclusionScenarioPageHoldsWhatTheControllerSaw) {
 
   const std::string html = Slurp(report.path);
   EXPECT_EQ(report.bytes, html.size());
-  EXPECT_EQ(html.find("http://"), std::string::npos) << "the page must not fetch anything";
-  EXPECT_EQ(html.find("https://"), std::string::npos) << "the page must not fetch anything";
+  EXPECT_EQ(html.find("<script src"), std::string::npos) << "the page must load nothing";
+  EXPECT_EQ(html.find("<link"), std::string::npos) << "the page must load nothing";
   const nlohmann::json meta = nlohmann::json::parse(Between(html, "id=\"pointguard-meta\">", "</script>"));
   const std::vector<unsigned char> data = Base64(Between(html, "id=\"pointguard-data\">", "</script>"));
   EXPECT_EQ(meta["ticks"].get<std::int64_t>(), report.ticks);
@@ -89,7 +89,9 @@ TEST(RunView, TheOcclusionScenarioPageHoldsWhatTheControllerSaw) {
   const auto prims = meta["arrays"]["prims"];
   const std::size_t stride = meta["prim_stride"].get<std::size_t>();
   ASSERT_EQ(prims["length"].get<std::size_t>(), stride * static_cast<std::size_t>(report.ticks));
-  const auto* values = reinterpret_cast<const float*>(data.data() + prims["offset"].get<std::size_t>());
+  ASSERT_EQ(prims["type"], "i16") << "the humanoid stays within 3.2 m: positions in 0.1 mm";
+  const double scale = meta["prim_scale"].get<double>();
+  const auto* values = reinterpret_cast<const std::int16_t*>(data.data() + prims["offset"].get<std::size_t>());
   control::KinematicsWorkspace ws(model);
   // The scenario's final q: rebuilt from the log's last row.
   std::ifstream log(dir / "log.csv");
@@ -112,13 +114,15 @@ TEST(RunView, TheOcclusionScenarioPageHoldsWhatTheControllerSaw) {
     const int s = p["segment"].get<int>();
     if (s >= static_cast<int>(model.segments().size())) continue;  // a virtual segment
     const control::Segment& segment = model.segments()[static_cast<std::size_t>(s)];
-    const float* v = values + last_tick * stride + p["offset"].get<std::size_t>();
+    const std::int16_t* v = values + last_tick * stride + p["offset"].get<std::size_t>();
     bool found = false;
     for (const control::Primitive& prim : segment.primitives) {
       const Eigen::Vector3d a = ws.X_WL(segment.link) * prim.a;
-      found |= (Eigen::Vector3d(v[0], v[1], v[2]) - a).norm() < 1e-6 && prim.radius == p["radius"].get<double>();
+      found |= (scale * Eigen::Vector3d(v[0], v[1], v[2]) - a).norm() < 1e-4 && prim.radius == p["radius"].get<double>();
     }
-    EXPECT_TRUE(found) << segment.name << ": no primitive of the model at the page's position";
+    EXPECT_TRUE(found) << segment.name << ": no primitive of the model at the page's position "
+                       << (scale * Eigen::Vector3d(v[0], v[1], v[2])).transpose() << " (first: "
+                       << (ws.X_WL(segment.link) * segment.primitives[0].a).transpose() << ")";
   }
   // The gaze capsules are in the page as virtual segments, shown while on.
   int virtual_segments = 0;

@@ -206,9 +206,11 @@ class Browser {
       setTimeout(() => { if (this.pending.delete(id)) reject(new Error(`${method}: no answer in 60 s`)); }, 60000);
     });
   }
-  close() {
-    this.process.stdio[3].end();
-    this.process.kill('SIGKILL');  // our own child, by its handle
+  // Ends our own child (by its handle) and waits until it has exited.
+  async close() {
+    const exited = new Promise((ok) => this.process.once('exit', ok));
+    if (this.process.exitCode === null && this.process.signalCode === null) this.process.kill('SIGKILL');
+    await exited;
   }
 }
 
@@ -252,7 +254,8 @@ async function main() {
       if (!ready) await new Promise((r) => setTimeout(r, 20));
     }
     const loadMs = Date.now() - started;
-    check(ready, `the page is ready (${loadMs} ms from navigation, ${await evaluate('Math.round(window.pointguardView.loadMs)')} ms by the page's clock)`);
+    const phases = await evaluate('JSON.stringify(window.pointguardView.phasesMs, (k, v) => typeof v === "number" ? Math.round(v) : v)');
+    check(ready, `the page is ready (${loadMs} ms from navigation; by the page's clock [ms]: ${phases})`);
     if (maxLoadMs > 0) check(loadMs < maxLoadMs, `it loads in under ${maxLoadMs} ms: ${loadMs} ms`);
     await settle();
     const rect = await evaluate('window.pointguardView.canvasRect()');
@@ -306,8 +309,8 @@ async function main() {
     }
     check(errors.length === 0, `no console error or exception${errors.length ? ': ' + errors.join(' | ') : ''}`);
   } finally {
-    browser.close();
-    rmSync(profile, { recursive: true, force: true });
+    await browser.close();
+    rmSync(profile, { recursive: true, force: true, maxRetries: 5, retryDelay: 100 });
   }
   console.log(`${passed} passed, ${failed} failed`);
   process.exit(failed === 0 ? 0 : 1);

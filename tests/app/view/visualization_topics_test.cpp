@@ -151,8 +151,9 @@ TEST(VisualizationTopics, ALateJoinerGetsTheRobotDescriptionAndTheStaticFrames) 
   const auto publisher = MakeVisualizationPublisher(participant, controller, view::HeadCameraMount(Humanoid()));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // published well before anyone listens
 
-  // A second participant, as another process would be: a new domain entity on the same id.
-  Participant late(participant.domain_id(), LoopbackConfig());
+  // Readers created after the writes (a process holds one participant per domain; bench_dds's
+  // subscriber child is the late joiner in another process).
+  const Participant& late = participant;
   RawReader<std_msgs_msg_dds__String_> description(late, &std_msgs_msg_dds__String__desc, kRobotDescriptionTopic, true);
   RawReader<tf2_msgs_msg_dds__TFMessage_> statics(late, &tf2_msgs_msg_dds__TFMessage__desc, kTfStaticTopic, true);
   std::string urdf;
@@ -289,7 +290,9 @@ TEST(VisualizationTopics, TfAndMarkersFollowThePushedState) {
   // Gaze capsules are off: their markers are deleted.
   const int gaze = controller.gaze_segment(control::Hand::kRight);
   for (std::uint32_t k = 0; k < state.primitive_count; ++k) {
-    if (state.primitives[k].segment == gaze) EXPECT_EQ(seen.at({"virtual", static_cast<int>(2 * k)}).action, visualization_msgs_msg_dds__Marker_Constants_DELETE);
+    if (state.primitives[k].segment == gaze) {
+      EXPECT_EQ(seen.at({"virtual", static_cast<int>(2 * k)}).action, visualization_msgs_msg_dds__Marker_Constants_DELETE);
+    }
   }
 }
 
