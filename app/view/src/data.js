@@ -31,8 +31,10 @@ export async function loadRun(doc) {
   return { meta, arrays };
 }
 
-// The tick shown at time t [s]: the last one at or before t (binary search; t is sorted).
-export function tickAt(times, t) {
+// The tick shown at time t [s]: the last one at or before t (binary search; t is sorted). Times
+// are float32: 1 us of slack keeps a tick's own time, printed in decimal, on that tick.
+export function tickAt(times, time) {
+  const t = time + 1e-6;
   let lo = 0;
   let hi = times.length - 1;
   if (!(t > times[0])) return 0;

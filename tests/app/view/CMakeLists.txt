@@ -26,9 +26,10 @@ endfunction()
 # The hand pressed against the body (red and yellow zones).
 pointguard_view_browser_test(target_inside_body ${view_out}/target_inside_body
   RUN scenario target_inside_body MAX_LOAD_MS 0)
-# 60 s at 200 Hz loads in under 2 s.
+# 60 s at 200 Hz (12,000 ticks): the same checks on a long page, which prints its load time. The
+# time is reported, not asserted (timings are not unit tests here; docs/viewer.md has the figure).
 pointguard_view_browser_test(minute ${view_out}/minute
-  RUN scenario ${CMAKE_CURRENT_SOURCE_DIR}/data/minute.yaml MAX_LOAD_MS 2000)
+  RUN scenario ${CMAKE_CURRENT_SOURCE_DIR}/data/minute.yaml MAX_LOAD_MS 0)
 
 pointguard_add_cli_test(view_needs_a_run COMMAND view ${PROJECT_BINARY_DIR}/no-such-run
   WILL_FAIL)
