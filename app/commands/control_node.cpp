@@ -18,6 +18,7 @@ struct ControlNodeCommandOptions {
   std::string lost_policy = "hold_last";
   std::string occlusion = "off";
   bool no_realtime = false;
+  bool no_visualization = false;
 };
 
 // "ID:right" or "ID:left".
@@ -78,7 +79,7 @@ const bool kRegistered = pointguard::app::RegisterCommand(
       cmd.add_flag("--no-realtime", opts->no_realtime,
                    "do not ask for SCHED_FIFO and mlockall (by default both are tried and the "
                    "node says whether they were granted)");
-      cmd.add_flag("--no-visualization{false}", opts->node.visualization,
+      cmd.add_flag("--no-visualization", opts->no_visualization,
                    "do not publish rt/robot_description, rt/tf, rt/tf_static and rt/pointguard/markers");
       pointguard::app::dds::AddDdsOptions(cmd, opts->dds);
       return [opts] {
@@ -87,6 +88,7 @@ const bool kRegistered = pointguard::app::RegisterCommand(
         opts->node.lost_policy = pointguard::perception::ParseLostTargetPolicy(opts->lost_policy);
         opts->node.occlusion_avoidance = opts->occlusion == "on";
         if (opts->no_realtime) opts->node.realtime.fifo = opts->node.realtime.lock_memory = false;
+        opts->node.visualization = !opts->no_visualization;
         opts->node.config = opts->dds.Config();
         opts->node.domain_id = opts->dds.DomainId();
         const ScopedStopHandlers stop_handlers;
