@@ -10,7 +10,7 @@
 namespace pointguard::app {
 
 DdsBridge::DdsBridge(const DdsBridgeSettings& settings, const control::RobotModel& model,
-                     const control::Controller& controller) {
+                     const control::Controller& controller, const std::optional<view::CameraMount>& cameras) {
   if (!settings.enabled) return;
   const dds::DomainConfig config = dds::ResolveDomainConfig(settings.config);
   description_ = dds::Describe(config);
@@ -19,6 +19,7 @@ DdsBridge::DdsBridge(const DdsBridgeSettings& settings, const control::RobotMode
   pc.joint_names = dds::JointNames(model);
   pc.segment_names = dds::SegmentNames(controller.world());
   publisher_ = std::make_unique<dds::StatePublisher>(*participant_, pc);
+  visualization_ = dds::MakeVisualizationPublisher(*participant_, controller, cameras);
 }
 
 void DdsBridge::PushState(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const control::StepResult& result,
@@ -29,6 +30,13 @@ void DdsBridge::PushState(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
   publisher_->PushJointState(joint_state_);
   dds::FillCollisionStatus(result, X_BW, stamp, &collision_);
   publisher_->PushCollisionStatus(collision_);
+}
+
+void DdsBridge::PushVisualization(const control::Controller& controller, const Eigen::VectorXd& q,
+                                  const std::array<std::optional<Eigen::Vector3d>, control::kNumHands>& p_W_true) {
+  if (!visualization_) return;
+  dds::FillVisualization(controller, q, dds::WallClockNs(), p_W_true, &visual_);
+  visualization_->PushState(visual_);
 }
 
 void DdsBridge::PushTargets(std::span<const perception::TrackedTarget> targets, const Eigen::Isometry3d& X_WF,
@@ -49,6 +57,7 @@ void DdsBridge::PushTargets(std::span<const perception::TrackedTarget> targets, 
     out.stamp_ns = targets_.stamp_ns - static_cast<std::int64_t>(1e9 * std::min(out.stale_age, 1e9));
   }
   publisher_->PushTargets(targets_);
+  visualization_->PushTargets(targets_);
 }
 
 nlohmann::json DdsBridge::Json() const {
@@ -56,11 +65,13 @@ nlohmann::json DdsBridge::Json() const {
   const dds::StatePublisherStats st = publisher_->stats();
   return {{"enabled", true}, {"network", description_}, {"joint_states_written", st.joint_states_written},
           {"collision_written", st.collision_written}, {"targets_written", st.targets_written},
-          {"dropped", st.dropped}, {"write_errors", st.write_errors}};
+          {"dropped", st.dropped}, {"write_errors", st.write_errors},
+          {"tf_written", visualization_->stats().tf_written}, {"markers_written", visualization_->stats().markers_written}};
 }
 
 void DdsBridge::Close() {
   if (publisher_) publisher_->Flush(200 * kNsPerMillisecond);
+  visualization_.reset();
   publisher_.reset();
   participant_.reset();
 }

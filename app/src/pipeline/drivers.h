@@ -20,6 +20,7 @@ namespace pointguard::app {
 // The loop's state to DDS, every tick (never blocks).
 inline void PushState(DdsBridge& bridge, const ClosedLoop& loop) {
   bridge.PushState(loop.sim().q(), loop.sim().qdot(), loop.controller().result(), loop.controller().kinematics().X_BW());
+  bridge.PushVisualization(loop.controller(), loop.q_stepped(), loop.truth());
 }
 
 struct LockstepResult {

@@ -36,7 +36,8 @@ nlohmann::json RunPipeline(const RunOptions& options, std::ostream& console) {
                 .truth_has_visibility = s.world != nullptr || s.reader != nullptr, .start_ns = s.start_ns});
   DdsBridge bridge({.enabled = !s.options.no_dds && s.config.dds.enabled, .domain_id = s.config.dds.domain_id,
                     .config = s.config.dds.config},
-                   s.model, loop.controller());
+                   s.model, loop.controller(),
+                   s.world ? view::HeadCameraMount(s.model) : view::FixedCameraMount(s.model, s.perception->rig()));
   console << "run " << SourceKindName(options.source) << " '" << options.input << "' -> " << options.out
           << (s.realtime ? " (real time" : " (lockstep") << ", DDS " << (bridge.enabled() ? bridge.description() : "off")
           << ")\n";

@@ -4,6 +4,7 @@
 // publisher's own thread, so the control thread may call them every tick.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -14,6 +15,8 @@
 #include "pointguard/app/dds/controller_samples.h"
 #include "pointguard/app/dds/domain.h"
 #include "pointguard/app/dds/state_publisher.h"
+#include "pointguard/app/dds/visualization_publisher.h"
+#include "pointguard/app/view/robot_description.h"
 #include "pointguard/control/controller.h"
 #include "pointguard/perception/tracker.h"
 
@@ -27,13 +30,18 @@ struct DdsBridgeSettings {
 
 class DdsBridge {
  public:
-  DdsBridge(const DdsBridgeSettings& settings, const control::RobotModel& model, const control::Controller& controller);
+  // `cameras`: where the stereo rig's optical frames are, for the visualisation topics.
+  DdsBridge(const DdsBridgeSettings& settings, const control::RobotModel& model, const control::Controller& controller,
+            const std::optional<view::CameraMount>& cameras);
   bool enabled() const { return publisher_ != nullptr; }
   const std::string& description() const { return description_; }
 
   // The control thread, every tick: joint states and the collision status.
   void PushState(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const control::StepResult& result,
                  const Eigen::Isometry3d& X_BW);
+  // The control thread, every tick: the robot as RViz2 and Foxglove draw it (q: as stepped).
+  void PushVisualization(const control::Controller& controller, const Eigen::VectorXd& q,
+                         const std::array<std::optional<Eigen::Vector3d>, control::kNumHands>& p_W_true);
   // The perception thread, every frame: the tracked targets (in F, with X_WF), sent in B.
   void PushTargets(std::span<const perception::TrackedTarget> targets, const Eigen::Isometry3d& X_WF,
                    const Eigen::Isometry3d& X_BW);
@@ -45,6 +53,8 @@ class DdsBridge {
  private:
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::StatePublisher> publisher_;
+  std::unique_ptr<dds::VisualizationPublisher> visualization_;  // RViz2, Foxglove
+  dds::VisualizationSample visual_;
   std::string description_;
   dds::JointStateSample joint_state_;
   dds::CollisionStatusSample collision_;

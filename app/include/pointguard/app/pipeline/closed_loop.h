@@ -73,6 +73,7 @@ class ClosedLoop {
   // view, not in collision, and is measured apart as the virtual distance).
   const robot_sim::LoopMetrics& loop_metrics() const { return loop_.metrics(); }
   const ClosedLoopMetrics& metrics() const { return metrics_; }
+  const std::array<std::optional<Eigen::Vector3d>, control::kNumHands>& truth() const { return p_W_true_; }
   std::int64_t tick() const { return tick_; }
   std::int64_t t_ns() const { return t_ns_; }
   // The track state of each hand at the last delivery (kLost before the first).
