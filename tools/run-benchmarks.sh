@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs every Google Benchmark binary in the given folder, one after the other.
-# Each binary prints the comparison it exists for (see the README's Benchmarks section).
+# Each binary prints the comparison it exists for (docs/benchmarks.md).
 set -euo pipefail
 dir=${1:?usage: run-benchmarks.sh BENCH_DIR}
 shopt -s nullglob

@@ -3,7 +3,7 @@
      Used by the binary whenever CYCLONEDDS_URI is unset and by every test and benchmark.
      Discovery is unicast to 127.0.0.1: each process takes the first free participant index
      and probes the ports of indices 0..MaxAutoParticipantIndex, so up to 33 processes per
-     domain find each other without multicast. To use a real network, see README "ros2". -->
+     domain find each other without multicast. To use a real network, see docs/ros2.md. -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain id="any">
     <General>
