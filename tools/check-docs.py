@@ -14,6 +14,7 @@ Everything is derived from the docs and the binary: there is no list of commands
 Exit 0 when all hold, 1 with one line per problem (file:line: what) otherwise.
 """
 import argparse
+import concurrent.futures
 import glob
 import os
 import re
@@ -262,6 +263,14 @@ class Binary:
         self.cache = {}
         self.reported_failure = False
 
+    def prefetch(self):
+        """Every first-level subcommand's --help at once: each exec of the binary waits mostly
+        for the loader on a busy machine, so in parallel they take the time of one."""
+        ok, _, subcommands, _ = self.help([])
+        if ok:
+            with concurrent.futures.ThreadPoolExecutor(max_workers=4) as pool:
+                list(pool.map(lambda name: self.help([name]), sorted(subcommands)))
+
     def help(self, words):
         """(ok, text, subcommands, takes_positionals) of `pointguard WORDS --help`."""
         key = tuple(words)
@@ -441,7 +450,9 @@ def main():
     problems = Problems()
     CheckLinks(pages, root, problems)
     CheckPaths(pages, root, args.exclude, problems)
-    CheckCommands(pages, Binary(args.pointguard, root), problems)
+    binary = Binary(args.pointguard, root)
+    binary.prefetch()
+    CheckCommands(pages, binary, problems)
     for line in problems.lines:
         print(line)
     counts = ", ".join(f"{n} {what}" for what, n in problems.checked.items())
