@@ -23,7 +23,10 @@ CsvReader::CsvReader(const std::filesystem::path& path) : path_(path), in_(path)
 bool CsvReader::Next() {
   while (std::getline(in_, text_)) {
     ++line_;
-    const std::string_view line = Trim(text_);
+    std::string_view line = text_;
+    // A UTF-8 byte-order mark, as some editors write it (YAML readers skip it too).
+    if (line_ == 1 && line.starts_with("\xEF\xBB\xBF")) line.remove_prefix(3);
+    line = Trim(line);
     if (line.empty() || line.front() == '#') continue;
     fields_.clear();
     std::size_t start = 0;

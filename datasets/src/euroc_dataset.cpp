@@ -13,6 +13,7 @@
 #include "csv.h"
 #include "pointguard/calibration/apriltag_family.h"
 #include "pointguard/calibration/sensor_yaml.h"
+#include "pointguard/calibration/yaml_merge_keys.h"
 #include "pointguard/datasets/grey_image.h"
 
 namespace pointguard::datasets {
@@ -95,14 +96,20 @@ void CheckSameTimestamps(const fs::path& mav0, const CameraIndex& cam0, const Ca
   }
 }
 
-// Rows sorted by time, then by `key` (the id, or id and camera), each (t, key) once.
-void CheckTruthOrder(const CsvReader& csv, std::int64_t t_ns, int id, std::int64_t last_t_ns,
-                     int last_id) {
-  if (t_ns < last_t_ns || (t_ns == last_t_ns && id <= last_id)) {
-    throw csv.Error("row (" + std::to_string(t_ns) + ", id " + std::to_string(id) +
-                    ") is not after (" + std::to_string(last_t_ns) + ", id " +
-                    std::to_string(last_id) + "): rows must be sorted by time, then id");
+// Rows sorted by time; within one time any order of `key` (the id, or id and camera), each
+// (t, key) once. `keys_at_t` holds the keys seen at the current time.
+void CheckTruthOrder(const CsvReader& csv, std::int64_t t_ns, int key, std::string_view key_name,
+                     std::optional<std::int64_t>& last_t_ns, std::set<int>& keys_at_t) {
+  if (last_t_ns && t_ns < *last_t_ns) {
+    throw csv.Error("timestamp " + std::to_string(t_ns) + " is before " +
+                    std::to_string(*last_t_ns) + ": rows must be sorted by time");
   }
+  if (!last_t_ns || t_ns != *last_t_ns) keys_at_t.clear();
+  if (!keys_at_t.insert(key).second) {
+    throw csv.Error("(" + std::to_string(t_ns) + ", " + std::string(key_name) +
+                    ") appears twice");
+  }
+  last_t_ns = t_ns;
 }
 
 void CheckTarget(const CsvReader& csv, const TargetsDescription& targets, int id) {
@@ -113,6 +120,8 @@ void CheckTarget(const CsvReader& csv, const TargetsDescription& targets, int id
 
 std::vector<TargetPoint> ReadTruthCsv(const fs::path& path, const TargetsDescription& targets) {
   std::vector<TargetPoint> rows;
+  std::optional<std::int64_t> last_t_ns;
+  std::set<int> ids_at_t;
   CsvReader csv(path);
   while (csv.Next()) {
     csv.ExpectFields(5, kTruthHeader.substr(1));
@@ -121,7 +130,7 @@ std::vector<TargetPoint> ReadTruthCsv(const fs::path& path, const TargetsDescrip
     row.id = csv.Int(1, "id");
     row.p_BT = {csv.Double(2, "p_BT_x"), csv.Double(3, "p_BT_y"), csv.Double(4, "p_BT_z")};
     CheckTarget(csv, targets, row.id);
-    if (!rows.empty()) CheckTruthOrder(csv, row.t_ns, row.id, rows.back().t_ns, rows.back().id);
+    CheckTruthOrder(csv, row.t_ns, row.id, "id " + std::to_string(row.id), last_t_ns, ids_at_t);
     rows.push_back(row);
   }
   return rows;
@@ -129,6 +138,8 @@ std::vector<TargetPoint> ReadTruthCsv(const fs::path& path, const TargetsDescrip
 
 std::vector<CornerTruth> ReadCornersCsv(const fs::path& path, const TargetsDescription& targets) {
   std::vector<CornerTruth> rows;
+  std::optional<std::int64_t> last_t_ns;
+  std::set<int> keys_at_t;
   CsvReader csv(path);
   while (csv.Next()) {
     csv.ExpectFields(13, kCornersHeader.substr(1));
@@ -154,11 +165,9 @@ std::vector<CornerTruth> ReadCornersCsv(const fs::path& path, const TargetsDescr
       row.corners_px[k] = {csv.Double(5 + 2 * k, "u"), csv.Double(6 + 2 * k, "v")};
     }
     CheckTarget(csv, targets, row.id);
-    if (!rows.empty()) {
-      const CornerTruth& last = rows.back();
-      // Sorted by (time, id, camera): encode (id, camera) as one key.
-      CheckTruthOrder(csv, row.t_ns, 2 * row.id + row.camera, last.t_ns, 2 * last.id + last.camera);
-    }
+    CheckTruthOrder(csv, row.t_ns, 2 * row.id + row.camera,
+                    "id " + std::to_string(row.id) + ", camera " + std::to_string(row.camera),
+                    last_t_ns, keys_at_t);
     rows.push_back(row);
   }
   return rows;
@@ -167,11 +176,14 @@ std::vector<CornerTruth> ReadCornersCsv(const fs::path& path, const TargetsDescr
 std::ofstream OpenCsv(const fs::path& path, std::string_view header) {
   std::ofstream out(path, std::ios::trunc);
   if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
-  out << header << '\n';
+  out << header << '\n' << std::flush;
   return out;
 }
 
+// After every row: a process killed mid-run leaves whole rows, never an empty file beside its
+// images or half a line.
 void CheckWritten(std::ofstream& out, const fs::path& path) {
+  out.flush();
   if (!out) throw std::runtime_error(path.string() + ": write failed");
 }
 
@@ -239,6 +251,7 @@ TargetsDescription ReadTargetsYaml(const fs::path& path) {
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(file + ": " + e.what());
   }
+  calibration::RejectYamlMergeKeys(root, file);
   if (!root.IsMap()) throw std::runtime_error(file + ": expected a map at the top level");
   const auto required = [&](const YAML::Node& node, const std::string& key,
                             const std::string& field) {
@@ -250,8 +263,8 @@ TargetsDescription ReadTargetsYaml(const fs::path& path) {
     try {
       return node.as<T>();
     } catch (const YAML::Exception&) {
-      throw std::runtime_error(file + ": " + field + ": '" + YAML::Dump(node) +
-                               "' is not a valid value");
+      throw std::runtime_error(file + ": " + field + ": " + calibration::QuoteYamlScalar(YAML::Dump(node)) +
+                               " is not a valid value");
     }
   };
 
@@ -351,6 +364,17 @@ EurocReader::EurocReader(const fs::path& dir) {
     if (fs::exists(targets_dir / "corners.csv", error)) {
       corners_ = ReadCornersCsv(targets_dir / "corners.csv", *targets_);
     }
+  }
+}
+
+void EurocReader::CheckFrameGaps(std::int64_t max_gap_ns, std::int64_t until_ns, std::string_view why) const {
+  for (std::size_t i = 1; i < t_ns_.size() && t_ns_[i] < until_ns; ++i) {
+    const std::int64_t gap_ns = t_ns_[i] - t_ns_[i - 1];
+    if (gap_ns <= max_gap_ns) continue;
+    throw std::runtime_error((mav0_ / "cam0" / "data.csv").string() + ":" + std::to_string(left_lines_[i]) +
+                             ": timestamp " + std::to_string(t_ns_[i]) + " is " + FormatDouble(1e-9 * static_cast<double>(gap_ns)) +
+                             " s after the previous frame (line " + std::to_string(left_lines_[i - 1]) + "), over " +
+                             FormatDouble(1e-9 * static_cast<double>(max_gap_ns)) + " s: " + std::string(why));
   }
 }
 

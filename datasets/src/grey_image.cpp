@@ -4,10 +4,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <climits>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include <libdeflate.h>
@@ -44,7 +46,7 @@ bool ReadFile(const std::filesystem::path& path, Bytes& bytes) {
 }
 
 struct Scratch {
-  Bytes file, idat, filtered, zero_row;
+  Bytes idat, filtered, zero_row;
   std::unique_ptr<libdeflate_decompressor, void (*)(libdeflate_decompressor*)> inflater{
       libdeflate_alloc_decompressor(), libdeflate_free_decompressor};
 };
@@ -233,10 +235,9 @@ void UnfilterPaeth8(const std::uint8_t* const x[8], const std::uint8_t* up, std:
 }
 #endif
 
-// The direct path; false means "not a file it takes" and sends the file to cv::imread.
-bool DecodeGreyPng(Scratch& s, cv::Mat& image) {
+// The direct path; false means "not a file it takes" and sends the file to OpenCV.
+bool DecodeGreyPng(std::span<const std::uint8_t> f, Scratch& s, cv::Mat& image) {
   static constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  const Bytes& f = s.file;
   if (f.size() < 8 + 25 || std::memcmp(f.data(), kSignature, 8) != 0) return false;
   std::uint32_t width = 0, height = 0;
   bool seen_header = false, seen_end = false;
@@ -271,8 +272,14 @@ bool DecodeGreyPng(Scratch& s, cv::Mat& image) {
     at += 12 + length;
   }
   constexpr std::uint64_t kMaxBytes = std::uint64_t{1} << 30;
+  // Deflate expands at most 1032:1: a header claiming more pixels than the data can hold is
+  // not allocated for (a 2 kB file claiming 30000x30000 asked for 900 MB).
+  constexpr std::uint64_t kMaxInflateRatio = 1032;
   const std::uint64_t row_bytes = std::uint64_t{width} + 1;  // the filter type byte first
-  if (!seen_end || width == 0 || height == 0 || width > kMaxBytes || row_bytes * height > kMaxBytes) return false;
+  if (!seen_end || width == 0 || height == 0 || width > kMaxBytes || row_bytes * height > kMaxBytes ||
+      row_bytes * height > kMaxInflateRatio * s.idat.size() + 64) {
+    return false;
+  }
   s.filtered.resize(static_cast<std::size_t>(row_bytes * height));
   // Exactly this many bytes, Adler-32 checked: a short or long stream falls back.
   if (libdeflate_zlib_decompress(s.inflater.get(), s.idat.data(), s.idat.size(), s.filtered.data(), s.filtered.size(),
@@ -330,15 +337,28 @@ bool DecodeGreyPng(Scratch& s, cv::Mat& image) {
 
 }  // namespace
 
-bool ReadGreyImage(const std::filesystem::path& path, cv::Mat& image) {
+bool DecodeGreyImage(std::span<const std::uint8_t> bytes, cv::Mat& image) {
   thread_local Scratch scratch;
-  if (!ReadFile(path, scratch.file)) {
+  if (scratch.inflater && DecodeGreyPng(bytes, scratch, image)) return true;
+  try {
+    // imdecode takes a Mat; this one only views the bytes (OpenCV does not write to it).
+    const cv::Mat view(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<std::uint8_t*>(bytes.data()));
+    image = bytes.empty() || bytes.size() > static_cast<std::size_t>(INT32_MAX) ? cv::Mat() : cv::imdecode(view, cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception&) {
+    // OpenCV throws for some headers (a 60000x60000 PNG is over its pixel limit): unreadable, like
+    // a truncated file, so a batch goes on.
+    image.release();
+  }
+  return !image.empty();
+}
+
+bool ReadGreyImage(const std::filesystem::path& path, cv::Mat& image) {
+  thread_local Bytes file;
+  if (!ReadFile(path, file)) {
     image.release();
     return false;
   }
-  if (scratch.inflater && DecodeGreyPng(scratch, image)) return true;
-  image = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
-  return !image.empty();
+  return DecodeGreyImage(file, image);
 }
 
 }  // namespace pointguard::datasets

@@ -341,6 +341,54 @@ TEST(EurocDataset, GroundTruthOutOfOrderIsAnError) {
   ExpectOpenError(dir, {"targets0/data.csv:5", "sorted by time"});
 }
 
+// Within one time any id order is valid (id 7 before id 3 was rejected as out of order).
+TEST(EurocDataset, GroundTruthInAnyIdOrderWithinOneTimeIsAccepted) {
+  const fs::path dir = WriteSmallDataset("truth_id_order");
+  const fs::path truth = dir / "mav0" / "targets0" / "data.csv";
+  std::string text = ReadText(truth);
+  const std::size_t row3 = text.find("1100000000,3,");
+  const std::size_t row7 = text.find("1100000000,7,");
+  const std::size_t end7 = text.find('\n', row7) + 1;
+  ASSERT_LT(row3, row7);
+  const std::string swapped = text.substr(row7, end7 - row7) + text.substr(row3, row7 - row3);
+  text.replace(row3, end7 - row3, swapped);
+  WriteText(truth, text);
+  EurocReader reader(dir);
+  const auto rows = reader.TruthAt(1'100'000'000);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].id, 7);
+  EXPECT_EQ(rows[1].id, 3);
+  EXPECT_DOUBLE_EQ(rows[1].p_BT.x(), 0.6);
+  EXPECT_EQ(reader.TruthAt(1'000'000'000).size(), 2u);
+  EXPECT_EQ(reader.TruthAt(1'200'000'000).size(), 2u);
+}
+
+TEST(EurocDataset, GroundTruthTwiceForOneTimeAndIdIsAnError) {
+  const fs::path dir = WriteSmallDataset("truth_twice");
+  ReplaceInFile(dir / "mav0" / "targets0" / "data.csv", "1100000000,7,", "1100000000,3,");
+  ExpectOpenError(dir, {"targets0/data.csv:5", "(1100000000, id 3) appears twice"});
+  const fs::path corners = WriteSmallDataset("corners_twice");
+  ReplaceInFile(corners / "mav0" / "targets0" / "corners.csv", "1100000000,3,0,", "1000000000,3,0,");
+  ExpectOpenError(corners, {"targets0/corners.csv:3", "(1000000000, id 3, camera 0) appears twice"});
+}
+
+// A byte-order mark before the header ('\ufeff#timestamp [ns]' is not an integer) is read as
+// in YAML: skipped.
+TEST(EurocDataset, Utf8ByteOrderMarkInCsvFilesIsAccepted) {
+  const fs::path dir = WriteSmallDataset("bom");
+  for (const char* file : {"cam0/data.csv", "cam1/data.csv", "targets0/data.csv", "targets0/corners.csv"}) {
+    const fs::path path = dir / "mav0" / file;
+    WriteText(path, "\xEF\xBB\xBF" + ReadText(path));
+  }
+  EurocReader reader(dir);
+  EXPECT_EQ(reader.size(), 3u);
+  EXPECT_EQ(reader.ground_truth().size(), 6u);
+  EXPECT_EQ(reader.corner_truth().size(), 3u);
+  // Only at the start of the file: a mark inside a row is still an error.
+  ReplaceInFile(dir / "mav0" / "cam0" / "data.csv", "1100000000,", "\xEF\xBB\xBF" "1100000000,");
+  ExpectOpenError(dir, {"cam0/data.csv:3", "is not an integer"});
+}
+
 TEST(EurocDataset, WriterRejectsNonIncreasingTimestampsAndWrongImages) {
   const fs::path dir = FreshDir("writer_checks");
   EurocWriter writer(dir, SmallRig());

@@ -2,7 +2,13 @@
 // EurocReader with the very images, timestamps and ground truth that were rendered, and the
 // same options give the same bytes.
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <chrono>
+#include <thread>
 
 #include <filesystem>
 #include <fstream>
@@ -139,6 +145,45 @@ TEST(Generate, BadOptionsNameTheOption) {
   }
   options = SmallRun("spiral", FreshDir("bad2"));
   EXPECT_THROW(app::GenerateDataset(options), std::invalid_argument);
+}
+
+// SIGINT during `generate` left empty data.csv files beside the images and half a line in
+// corners.csv: now it ends after a whole frame, and the dataset reads back.
+TEST(GenerateRoundTrip, SigintLeavesWholeFramesThatReadBack) {
+  const fs::path out = FreshDir("sigint");
+  const std::string binary = std::string(POINTGUARD_BINARY_DIR) + "/bin/pointguard";
+  ASSERT_TRUE(fs::exists(binary)) << binary;
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    dup2(devnull, STDOUT_FILENO);
+    dup2(devnull, STDERR_FILENO);
+    execl(binary.c_str(), binary.c_str(), "generate", "static", "--duration", "600", "--width", "160", "--height",
+          "120", "--out", out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const fs::path cam0 = out / "mav0" / "cam0" / "data.csv";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline && !(fs::exists(cam0) && fs::file_size(cam0) > 200)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(child, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status)) << "generate must stop cleanly, not die of the signal";
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EurocReader reader(out);
+  EXPECT_GT(reader.size(), 0u);
+  EXPECT_LT(reader.size(), 6000u) << "stopped before its 600 s";
+  EXPECT_EQ(reader.ground_truth().size(), 2 * reader.size()) << "every frame's truth rows";
+  EXPECT_EQ(reader.corner_truth().size(), 4 * reader.size());
+  for (const char* file : {"cam0/data.csv", "cam1/data.csv", "targets0/data.csv", "targets0/corners.csv"}) {
+    const std::string text = ReadBytes(out / "mav0" / file);
+    ASSERT_FALSE(text.empty()) << file;
+    EXPECT_EQ(text.back(), '\n') << file << " ends in a whole line";
+  }
+  fs::remove_all(out);
 }
 
 }  // namespace

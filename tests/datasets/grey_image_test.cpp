@@ -211,5 +211,44 @@ TEST(GreyImage, DecodesIntoTheCallersBufferUnlessItIsShared) {
   EXPECT_EQ(cv::norm(kept, cv::imread(b.string(), cv::IMREAD_GRAYSCALE), cv::NORM_INF), 0.0);
 }
 
+// A small file whose header claims 60000x60000 (OpenCV throws for it) or 30000x30000 (900 MB
+// for our path before the data was looked at): unreadable, no exception, no huge allocation.
+Bytes HugeHeaderPng(std::uint32_t width, std::uint32_t height) {
+  const Bytes small = EncodePng(Noise(8, 8, 3), [](int) { return 0; }, 6, 1 << 20);
+  Bytes png(small.begin(), small.begin() + 8);
+  Bytes header;
+  Put32(header, width);
+  Put32(header, height);
+  header.insert(header.end(), {8, 0, 0, 0, 0});
+  PutChunk(png, "IHDR", header);
+  PutChunk(png, "IDAT", Bytes(small.end() - 12 - 100, small.end() - 12));  // some bytes, not the pixels
+  PutChunk(png, "IEND", {});
+  return png;
+}
+
+TEST(GreyImage, AHeaderClaimingAHugeImageIsUnreadableWithoutAnException) {
+  const testing::ScratchDir dir;
+  for (const std::uint32_t side : {60000u, 30000u}) {
+    const Bytes png = HugeHeaderPng(side, side);
+    cv::Mat image;
+    EXPECT_NO_THROW(EXPECT_FALSE(DecodeGreyImage(png, image)) << side);
+    EXPECT_TRUE(image.empty());
+    const fs::path path = dir.path() / ("huge" + std::to_string(side) + ".png");
+    WriteBytes(path, png);
+    EXPECT_NO_THROW(EXPECT_FALSE(ReadGreyImage(path, image)) << side);
+  }
+}
+
+TEST(GreyImage, DecodeFromMemoryMatchesTheFile) {
+  const testing::ScratchDir dir;
+  const Bytes png = EncodePng(Noise(30, 40, 7), [](int y) { return y % 5; }, 6, 100);
+  WriteBytes(dir.path() / "a.png", png);
+  cv::Mat from_memory, from_file;
+  ASSERT_TRUE(DecodeGreyImage(png, from_memory));
+  ASSERT_TRUE(ReadGreyImage(dir.path() / "a.png", from_file));
+  EXPECT_EQ(cv::norm(from_memory, from_file, cv::NORM_INF), 0.0);
+  EXPECT_FALSE(DecodeGreyImage({}, from_memory)) << "no bytes";
+}
+
 }  // namespace
 }  // namespace pointguard::datasets

@@ -20,6 +20,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -109,7 +110,12 @@ class EurocReader {
   std::size_t size() const { return t_ns_.size(); }
   const std::vector<std::int64_t>& timestamps_ns() const { return t_ns_; }
 
-  // Ground truth, sorted by time then id; empty when the dataset has none.
+  // Throws std::runtime_error naming cam0/data.csv and its line at the first frame before
+  // `until_ns` that comes more than `max_gap_ns` after its predecessor. A run steps its
+  // 200 Hz loop through every gap: an hour between two frames was a 3600 s run.
+  void CheckFrameGaps(std::int64_t max_gap_ns, std::int64_t until_ns, std::string_view why) const;
+
+  // Ground truth, sorted by time; within one time, in file order. Empty when the dataset has none.
   const std::vector<TargetPoint>& ground_truth() const { return truth_; }
   const std::vector<CornerTruth>& corner_truth() const { return corners_; }
   // The rows at exactly t_ns (empty when none).

@@ -9,7 +9,9 @@
 // is most of a lockstep run. Every other file (JPEG, colour or 16-bit PNG, interlaced PNG,
 // a chunk CRC that does not match) goes to cv::imread unchanged, so the direct path can
 // only add speed, never change what a file decodes to.
+#include <cstdint>
 #include <filesystem>
+#include <span>
 
 #include <opencv2/core.hpp>
 
@@ -19,5 +21,8 @@ namespace pointguard::datasets {
 // of one of the right size. Returns false, leaving `image` empty, when the file cannot be
 // read or decoded. Thread-safe: scratch buffers are per thread.
 bool ReadGreyImage(const std::filesystem::path& path, cv::Mat& image);
+
+// The same on a file's bytes in memory (the fuzz target's entry point).
+bool DecodeGreyImage(std::span<const std::uint8_t> bytes, cv::Mat& image);
 
 }  // namespace pointguard::datasets
