@@ -38,6 +38,26 @@ pointguard::app::dds::KnownTarget ParseTarget(const std::string& text) {
   return {static_cast<std::uint32_t>(id), hand == "left" ? Hand::kLeft : Hand::kRight};
 }
 
+// Each id once and each hand once, as targets0/sensor.yaml requires.
+std::vector<pointguard::app::dds::KnownTarget> ParseTargets(const std::vector<std::string>& texts) {
+  std::vector<pointguard::app::dds::KnownTarget> targets;
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    const pointguard::app::dds::KnownTarget target = ParseTarget(texts[i]);
+    for (std::size_t j = 0; j < targets.size(); ++j) {
+      if (targets[j].id == target.id) {
+        throw std::runtime_error("--targets: '" + texts[i] + "': id " + std::to_string(target.id) +
+                                 " is already given as '" + texts[j] + "'; one hand per id");
+      }
+      if (targets[j].hand == target.hand) {
+        throw std::runtime_error("--targets: '" + texts[i] + "': that hand already follows '" + texts[j] +
+                                 "'; one target per hand");
+      }
+    }
+    targets.push_back(target);
+  }
+  return targets;
+}
+
 const bool kRegistered = pointguard::app::RegisterCommand(
     "control-node",
     "the 200 Hz controller on the simulated robot: Targets and Commands in, state out, over DDS",
@@ -53,6 +73,7 @@ const bool kRegistered = pointguard::app::RegisterCommand(
           ->delimiter(',');
       cmd.add_option("--max-age", opts->node.gate.max_age,
                      "seconds after which a target is stale: its hand is lost and follows --lost-target")
+          ->check(pointguard::app::Seconds(3600))
           ->capture_default_str();
       cmd.add_option("--lost-target", opts->lost_policy,
                      "what a hand does when its target is lost (perception died, tag out of view): "
@@ -81,7 +102,7 @@ const bool kRegistered = pointguard::app::RegisterCommand(
       pointguard::app::dds::AddDdsOptions(cmd, opts->dds);
       return [opts] {
         using namespace pointguard::app;
-        for (const auto& target : opts->targets) opts->node.gate.targets.push_back(ParseTarget(target));
+        opts->node.gate.targets = ParseTargets(opts->targets);
         opts->node.lost_policy = pointguard::perception::ParseLostTargetPolicy(opts->lost_policy);
         opts->node.occlusion_avoidance = opts->occlusion == "on";
         if (opts->no_realtime) opts->node.realtime.fifo = opts->node.realtime.lock_memory = false;

@@ -8,6 +8,7 @@
 #include "pointguard/app/command.h"
 #include "pointguard/app/generate/dataset_generator.h"
 #include "pointguard/app/progress_bar.h"
+#include "pointguard/app/runtime/stop_signal.h"
 #include "pointguard/robot_sim/target_motion.h"
 
 namespace {
@@ -15,6 +16,8 @@ namespace {
 using pointguard::app::GenerateOptions;
 
 int RunGenerate(const GenerateOptions& options) {
+  // A Ctrl-C ends the dataset after its last whole frame instead of killing it mid-row.
+  const pointguard::app::ScopedStopHandlers stop_handlers;
   std::optional<pointguard::app::ProgressBar> bar;
   const pointguard::app::GenerateReport report = pointguard::app::GenerateDataset(
       options, [&bar](std::size_t done, std::size_t total) {
@@ -29,6 +32,10 @@ int RunGenerate(const GenerateOptions& options) {
               options.out.string().c_str(), report.frames, report.seconds, report.cpu_seconds,
               frames / report.seconds, 1e3 * report.render_seconds / frames,
               1e3 * report.write_seconds / frames);
+  if (report.stopped_by_signal) {
+    std::printf("%s: stopped by signal after %zu whole frames; the dataset holds them\n",
+                options.out.string().c_str(), report.frames);
+  }
   return 0;
 }
 

@@ -1,9 +1,11 @@
 // `pointguard run --dataset DIR | --camera SPEC | --sim MOTION`: the full pipeline, closed loop.
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "pointguard/app/command.h"
 #include "pointguard/app/pipeline/run_pipeline.h"
@@ -46,8 +48,17 @@ int RunCommand(RunCommandOptions o) {
   const app::ScopedStopHandlers stop_handlers;
   const nlohmann::json summary = app::RunPipeline(o.run, std::cout);
   app::PrintRunSummary(summary, std::cout);
-  std::cout << "outputs in " << o.run.out << "/ (log.csv, targets.csv, inputs.csv, summary.json, fig7.png, "
-            << "targets.png, hand_error.png" << (o.run.video ? ", stereo.mp4" : "") << ")\n";
+  // What this run wrote: no plots with --no-plots (or a run too short to plot), no video with --no-video.
+  std::string written;
+  for (const char* file : {"log.csv", "targets.csv", "inputs.csv", "summary.json", "fig7.png", "targets.png",
+                           "hand_error.png", "stereo.mp4"}) {
+    const bool plot = std::string_view(file).ends_with(".png");
+    const bool video = std::string_view(file).ends_with(".mp4");
+    if ((plot && !o.run.plots) || (video && !o.run.video)) continue;
+    if (!std::filesystem::exists(std::filesystem::path(o.run.out) / file)) continue;
+    written += (written.empty() ? "" : ", ") + std::string(file);
+  }
+  std::cout << "outputs in " << o.run.out << "/ (" << written << ")\n";
   return summary["penetrations"].get<std::int64_t>() == 0 ? 0 : 1;
 }
 

@@ -88,7 +88,7 @@ const bool kRegistered = pointguard::app::RegisterCommand(
       cmd.add_option("--gaze-capsules", o->gaze_capsules, "force the occlusion-avoidance gaze capsules on or off")
           ->check(CLI::IsMember({"on", "off"}));
       cmd.add_option("--random", o->random, "run a random campaign of N trials instead of a named scenario")
-          ->check(CLI::NonNegativeNumber);
+          ->check(CLI::Range(std::int64_t{0}, std::int64_t{1'000'000}, "TRIALS"));
       cmd.add_option("--seed", o->seed, "campaign seed; trial i uses seed + i, rerun one with --random 1 --seed <it>")
           ->capture_default_str();
       return [o] { return RunScenarioCommand(*o); };

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "pointguard/app/command.h"
@@ -42,6 +43,14 @@ int RunTrackCommand(TrackCommandOptions& options) {
                   1e3 * *t.coasting_rmse_m);
     }
     std::printf("\n");
+  }
+  // As `run`: a track that used no frame tracked nothing; its outputs stay for inspection.
+  if (summary.frames == 0) {
+    throw std::runtime_error(options.run.dataset.string() +
+                             (summary.dropped == 0 ? std::string(": has no frames (cam0/data.csv lists none)")
+                                                   : ": none of its " + std::to_string(summary.dropped) +
+                                                         " frames could be used (the warnings above name each file and why)") +
+                             "; outputs in " + options.run.out.string());
   }
   return 0;
 }

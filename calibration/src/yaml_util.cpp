@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "pointguard/calibration/yaml_merge_keys.h"
+
 namespace pointguard::calibration {
 
 std::string FormatDouble(double value) {
@@ -52,6 +54,7 @@ YamlFile::YamlFile(const std::filesystem::path& path) : path_(path) {
     throw std::runtime_error(path.string() + ": line " + std::to_string(e.mark.line + 1) +
                              ": not valid YAML: " + e.msg);
   }
+  RejectYamlMergeKeys(root_, path.string());
   if (!root_.IsMap()) throw std::runtime_error(path.string() + ": expected a YAML map at the top level");
 }
 

@@ -1,6 +1,6 @@
 #include "pointguard/perception/detect_images.h"
 
-#include <opencv2/imgcodecs.hpp>
+#include "pointguard/datasets/grey_image.h"
 
 namespace pointguard::perception {
 
@@ -23,8 +23,10 @@ int DetectImages(const std::vector<std::filesystem::path>& images,
   calibration::AprilTagDetector detector(settings);
   int exit_code = 0;
   for (const std::filesystem::path& path : images) {
-    const cv::Mat grey = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
-    if (grey.empty()) {
+    // ReadGreyImage, not cv::imread: OpenCV throws for some headers (60000x60000), which
+    // ended the batch without naming the file.
+    cv::Mat grey;
+    if (!datasets::ReadGreyImage(path, grey)) {
       err << path.string() << ": cannot be read as an image (missing, unreadable or corrupt)\n";
       exit_code = 1;
       continue;

@@ -10,6 +10,8 @@
 #include <unistd.h>
 #include <vector>
 
+#include "pointguard/calibration/yaml_merge_keys.h"
+
 namespace pointguard::robot_sim {
 namespace {
 
@@ -79,7 +81,7 @@ class Reader {
   }
 
   static std::string Text(const YAML::Node& node) {
-    if (node.IsScalar()) return "'" + node.Scalar() + "'";
+    if (node.IsScalar()) return calibration::QuoteYamlScalar(node.Scalar());
     if (node.IsSequence()) return "a sequence";
     if (node.IsMap()) return "a map";
     return "nothing";
@@ -263,12 +265,19 @@ class Reader {
 };
 
 YAML::Node ParseYaml(std::string_view yaml_text, std::string_view source) {
+  YAML::Node root;
   try {
-    return YAML::Load(std::string(yaml_text));
+    root = YAML::Load(std::string(yaml_text));
   } catch (const YAML::Exception& e) {
     throw RobotModelFileError(std::string(source) + ":" + std::to_string(e.mark.line + 1) + ":" +
                               std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
+  try {
+    calibration::RejectYamlMergeKeys(root, std::string(source));
+  } catch (const std::runtime_error& e) {
+    throw RobotModelFileError(e.what());
+  }
+  return root;
 }
 
 std::string ReadFile(const std::filesystem::path& file) {

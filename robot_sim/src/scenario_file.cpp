@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "pointguard/calibration/yaml_merge_keys.h"
 #include "pointguard/control/controller.h"
 
 namespace pointguard::robot_sim {
@@ -90,7 +91,7 @@ class Reader {
     return out.str();
   }
   static std::string Kind(const YAML::Node& node) {
-    if (node.IsScalar()) return "'" + node.Scalar() + "'";
+    if (node.IsScalar()) return calibration::QuoteYamlScalar(node.Scalar());
     if (node.IsSequence()) return "a sequence";
     if (node.IsMap()) return "a map";
     return "nothing";
@@ -215,6 +216,11 @@ ScenarioSpec ParseScenario(std::string_view yaml_text, std::string_view source, 
     root = YAML::Load(std::string(yaml_text));
   } catch (const YAML::Exception& e) {
     throw ScenarioFileError(std::string(source) + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  try {
+    calibration::RejectYamlMergeKeys(root, std::string(source));
+  } catch (const std::runtime_error& e) {
+    throw ScenarioFileError(e.what());
   }
   return Reader(source, model).Read(root);
 }

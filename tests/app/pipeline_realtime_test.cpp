@@ -89,5 +89,45 @@ TEST(PipelineRealtime, SigintMidRunLeavesValidOutputs) {
   EXPECT_TRUE(video.isOpened()) << "the video is finalised on SIGINT";
 }
 
+// A lockstep run stopped by SIGINT replays the ticks it made (the check compared 1060 recorded
+// rows with a full-length 2400-row replay and failed).
+TEST(PipelineRealtime, LockstepRunStoppedBySigintReplaysTheTicksItMade) {
+  ASSERT_TRUE(kRunReplay);
+  pointguard::testing::ScratchDir dir;
+  const std::string binary = std::string(POINTGUARD_BINARY_DIR) + "/bin/pointguard";
+  ASSERT_TRUE(fs::exists(binary)) << binary;
+  const std::string out = dir.File("run");
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    dup2(devnull, STDOUT_FILENO);
+    dup2(devnull, STDERR_FILENO);
+    execl(binary.c_str(), binary.c_str(), "run", "--sim", "static", "--no-dds", "--duration", "600", "--no-plots",
+          "--no-video", "--out", out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline &&
+         !(fs::exists(out + "/log.csv") && fs::file_size(out + "/log.csv") > 100'000)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  kill(child, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const nlohmann::json s = ReadJsonFile(out + "/summary.json");
+  ASSERT_TRUE(s["stopped_by_signal"].get<bool>());
+  const std::int64_t ticks = s["ticks"].get<std::int64_t>();
+  EXPECT_LT(ticks, 120'000) << "stopped before the end of its 600 s";
+  EXPECT_EQ(static_cast<std::int64_t>(ReadCsvLog(out + "/log.csv").rows()), ticks);
+  std::ostringstream report;
+  const int code = RunReplay({.run_dir = out, .check = true, .against = "", .out_dir = dir.File("replay")}, report);
+  EXPECT_EQ(code, 0) << report.str();
+  EXPECT_EQ(static_cast<std::int64_t>(ReadCsvLog(dir.File("replay") + "/log.csv").rows()), ticks)
+      << "the replay stops where the run stopped";
+}
+
 }  // namespace
 }  // namespace pointguard::app

@@ -2,6 +2,7 @@
 // datasets and recorded camera inputs, bad inputs and a perception stall.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +22,7 @@
 #include "pointguard/app/pipeline/run_pipeline.h"
 #include "pointguard/app/record/csv_reader.h"
 #include "pointguard/app/record/log_compare.h"
+#include "pointguard/app/record/replay.h"
 #include "pointguard/app/record/summary.h"
 #include "support/scratch_dir.h"
 
@@ -109,6 +111,66 @@ TEST(PipelineRun, ADatasetWithNoUsableFrameFailsAndKeepsItsOutputs) {
   }
   EXPECT_TRUE(fs::exists(dir.File("out/summary.json")));
   EXPECT_TRUE(fs::exists(dir.File("out/log.csv")));
+}
+
+// An hour between two frames made a 3600 s run and a 1 GB log: refused, naming the line;
+// --duration ending before the gap runs.
+TEST(PipelineRun, AnHourGapBetweenFramesIsRefusedNamingTheLine) {
+  pointguard::testing::ScratchDir dir;
+  const fs::path dataset = dir.File("gap");
+  fs::copy(SmallDataset(), dataset, fs::copy_options::recursive);
+  for (const char* camera : {"cam0", "cam1"}) {
+    const fs::path csv = dataset / "mav0" / camera / "data.csv";
+    std::string text = ReadFile(csv);
+    const std::size_t last = text.rfind('\n', text.size() - 2) + 1;  // the last row
+    const std::size_t comma = text.find(',', last);
+    const std::int64_t t_ns = std::stoll(text.substr(last, comma - last));
+    text.replace(last, comma - last, std::to_string(t_ns + 3'600'000'000'000LL));
+    std::ofstream(csv, std::ios::binary | std::ios::trunc) << text;
+  }
+  std::ostringstream console;
+  try {
+    RunPipeline(DatasetRun(dataset.string(), dir.File("out")), console);
+    FAIL() << "a run through an hour without frames must be refused";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find((dataset / "mav0" / "cam0" / "data.csv").string() + ":31: timestamp "), std::string::npos) << what;
+    EXPECT_NE(what.find(" s after the previous frame (line 30), over 10 s"), std::string::npos) << what;
+    EXPECT_NE(what.find("--duration"), std::string::npos) << what;
+  }
+  EXPECT_FALSE(fs::exists(dir.File("out/log.csv"))) << "refused before the run starts";
+  RunOptions before_the_gap = DatasetRun(dataset.string(), dir.File("short"));
+  before_the_gap.duration_s = 1.0;
+  EXPECT_NO_THROW(RunPipeline(before_the_gap, console));
+}
+
+// A dataset given relative to the working directory was looked up from the replay's working
+// directory, and the error blamed --dataset.
+TEST(PipelineRun, ReplayFromAnotherWorkingDirectoryFindsTheDataset) {
+  const std::vector<std::string> kinds = ReplayKinds();
+  if (std::find(kinds.begin(), kinds.end(), "run") == kinds.end()) RegisterRunReplay();
+  pointguard::testing::ScratchDir dir;
+  fs::copy(SmallDataset(), dir.File("ds"), fs::copy_options::recursive);
+  fs::create_directories(dir.File("elsewhere"));
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir.path());
+  RunOptions o = DatasetRun("ds", "run");
+  o.duration_s = 0.5;
+  std::ostringstream console;
+  RunPipeline(o, console);
+  fs::current_path(dir.File("elsewhere"));
+  std::ostringstream report;
+  const int code = RunReplay({.run_dir = dir.File("run"), .check = true, .against = "", .out_dir = dir.File("replay")}, report);
+  EXPECT_EQ(code, 0) << report.str();
+  fs::rename(dir.File("ds"), dir.File("moved"));
+  try {
+    RunReplay({.run_dir = dir.File("run"), .check = true, .against = "", .out_dir = dir.File("replay2")}, report);
+    ADD_FAILURE() << "a dataset that is gone must be named";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("summary.json: run.input: the recorded dataset 'ds' is not a directory (tried ds, " +
+                                         dir.File("ds")), std::string::npos) << e.what();
+  }
+  fs::current_path(cwd);
 }
 
 // A run into the folder of an earlier one replaces its outputs: none of the old summary, plots

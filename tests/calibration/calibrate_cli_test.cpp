@@ -117,6 +117,26 @@ TEST(CalibrateCli, LeftAndRightCountsMustMatch) {
                 "matches 9 images but --right");
 }
 
+// The same images for left and right wrote a calibration with baseline 0, which reading
+// sensor.yaml then refused: refused here, and nothing is written.
+TEST(CalibrateCli, OneCamerasImagesForBothSidesAreRefused) {
+  ScratchDir dir;
+  ExpectFailure(Calibrate("--left " + Quote(kData + "/left0*.jpg") + " --right " + Quote(kData + "/left0*.jpg") +
+                          " --chessboard 9x6 --square 1 --out " + (dir / "same").string()),
+                "left01.jpg twice; a stereo pair needs one image from each camera");
+  std::filesystem::create_directories(dir / "copies");
+  for (int i = 1; i <= 9; ++i) {
+    const std::string name = "left0" + std::to_string(i) + ".jpg";
+    if (!std::filesystem::exists(kData + "/" + name)) continue;
+    std::filesystem::copy_file(kData + "/" + name, dir / "copies" / ("r" + name));
+  }
+  ExpectFailure(Calibrate("--left " + Quote(kData + "/left0*.jpg") + " --right " +
+                          Quote((dir / "copies/rleft0*.jpg").string()) + " --chessboard 9x6 --square 1 --out " +
+                          (dir / "out").string()),
+                "the two cameras are at one place; are the left and right images copies of one camera's? Nothing written");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "cam1" / "sensor.yaml"));
+}
+
 TEST(CalibrateCli, ImageSizesMustMatch) {
   ScratchDir dir;
   const cv::Mat left = cv::imread(kData + "/left01.jpg");

@@ -1,8 +1,8 @@
 // The 200 Hz step allocates nothing after set-up: forward kinematics, every Jacobian, the
 // distances and the collision world's run-time calls. The binary counts heap allocations by
 // interposing malloc, calloc and realloc (operator new, Eigen and the C library all end up
-// there), armed only around the code under test; Eigen's own guard is switched on as well,
-// which asserts in builds with assertions.
+// there; under a sanitizer, through its allocator hook), armed only around the code under
+// test; Eigen's own guard is switched on as well, which asserts in builds with assertions.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -13,11 +13,13 @@
 #include "pointguard/control/distance.h"
 #include "pointguard/control/kinematics.h"
 
-extern "C" {
-void* __libc_malloc(size_t size);
-void* __libc_calloc(size_t count, size_t size);
-void* __libc_realloc(void* pointer, size_t size);
-}
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define POINTGUARD_SANITIZER_ALLOCATOR 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define POINTGUARD_SANITIZER_ALLOCATOR 1
+#endif
+#endif
 
 namespace {
 thread_local bool g_armed = false;
@@ -26,6 +28,22 @@ void CountIfArmed() {
   if (g_armed) ++g_allocations;
 }
 }  // namespace
+
+#if defined(POINTGUARD_SANITIZER_ALLOCATOR)
+// Under ASan or TSan the sanitizer owns malloc, and replacing it stops the runtime before main
+// (asan_posix.cpp "tsd_key_inited"); its allocator calls this hook on every allocation
+// (malloc, calloc, realloc, operator new) instead.
+#include <sanitizer/allocator_interface.h>
+namespace {
+void CountingHook(const volatile void*, size_t) { CountIfArmed(); }
+[[maybe_unused]] const int kHookInstalled = __sanitizer_install_malloc_and_free_hooks(CountingHook, nullptr);
+}  // namespace
+#else
+extern "C" {
+void* __libc_malloc(size_t size);
+void* __libc_calloc(size_t count, size_t size);
+void* __libc_realloc(void* pointer, size_t size);
+}
 
 extern "C" {
 void* malloc(size_t size) noexcept {
@@ -41,6 +59,7 @@ void* realloc(void* pointer, size_t size) noexcept {
   return __libc_realloc(pointer, size);
 }
 }
+#endif
 
 namespace pointguard::control {
 namespace {

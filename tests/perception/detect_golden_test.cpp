@@ -1,7 +1,9 @@
 // Golden detections on real photographs: libapriltag's own reference files (upstream's
 // test/data) and ViSP's AprilTag images. See tests/perception/data/README.md.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -157,6 +159,36 @@ TEST(DetectImages, PrintsOneJsonLinePerImageAndNamesUnreadableOnes) {
   EXPECT_EQ(first.at("corners").size(), 4u);
   EXPECT_EQ(first.at("corners")[0].size(), 2u);
   EXPECT_FALSE(std::getline(lines, line)) << "the unreadable image prints no line";
+}
+
+// A PNG whose header claims 60000x60000 stopped the batch with OpenCV's text and no file name.
+TEST(DetectImages, AnImageOpenCvThrowsForIsNamedAndTheBatchGoesOn) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("pg_detect_huge_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path huge = dir / "huge.png";
+  {
+    // IHDR 60000x60000 8-bit grey with its CRC, then IEND: OpenCV refuses it with an exception.
+    const unsigned char png[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R',
+                                 0, 0, 0xea, 0x60, 0, 0, 0xea, 0x60, 8, 0, 0, 0, 0, 0, 0, 0, 0,
+                                 0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+    std::vector<unsigned char> bytes(std::begin(png), std::end(png));
+    std::uint32_t crc = 0xffffffffu;  // the PNG chunk CRC (ISO/IEC 15948 annex D), bit by bit
+    for (std::size_t i = 12; i < 29; ++i) {
+      crc ^= bytes[i];
+      for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+    }
+    crc ^= 0xffffffffu;
+    for (int k = 0; k < 4; ++k) bytes[29 + k] = static_cast<unsigned char>(crc >> (24 - 8 * k));
+    std::ofstream(huge, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
+                                                static_cast<std::streamsize>(bytes.size()));
+  }
+  const std::filesystem::path good = kUpstreamDir / "34139872896_defdb2f8d9_c.jpg";
+  std::ostringstream out, err;
+  const int code = DetectImages({huge, good}, {}, out, err);
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(err.str().find(huge.string() + ": cannot be read as an image"), std::string::npos) << err.str();
+  EXPECT_NE(out.str().find(good.string()), std::string::npos) << "the next image is still detected";
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -133,6 +133,9 @@ std::vector<std::filesystem::path> ExpandGlob(const std::string& pattern, const 
   return paths;
 }
 
+// A real rig's cameras are further apart than 1/25 of a board square (1 mm for 25 mm squares).
+constexpr double kMinBaselineUnits = 0.04;
+
 int RunCalibrate(const CalibrateOptions& options, std::ostream& out) {
   const calibration::CalibrationBoard board = BoardFromOptions(options);
   if (options.out.empty()) throw std::invalid_argument("--out: an output directory is required");
@@ -149,7 +152,15 @@ int RunCalibrate(const CalibrateOptions& options, std::ostream& out) {
                              std::to_string(right.size()) + "; pairs need one of each");
   }
   std::vector<calibration::StereoImagePair> pairs;
-  for (std::size_t i = 0; i < left.size(); ++i) pairs.push_back({left[i], right[i]});
+  for (std::size_t i = 0; i < left.size(); ++i) {
+    std::error_code error;
+    if (left[i] == right[i] || std::filesystem::equivalent(left[i], right[i], error)) {
+      throw std::runtime_error("--left '" + options.left_glob + "' and --right '" + options.right_glob +
+                               "': pair " + std::to_string(i + 1) + " is " + left[i].string() +
+                               " twice; a stereo pair needs one image from each camera");
+    }
+    pairs.push_back({left[i], right[i]});
+  }
 
   calibration::ObservationCallback save_corners;
   if (options.save_corners) {
@@ -174,6 +185,16 @@ int RunCalibrate(const CalibrateOptions& options, std::ostream& out) {
   calibration_options.refine_intrinsics = !options.fix_intrinsics;
   const calibration::StereoCalibrationResult result =
       calibration::CalibrateStereo(board, detected, calibration_options);
+  // Copies of one camera's images calibrate to cameras at one place, a rig that reading
+  // sensor.yaml refuses (no disparity, no depth): refused here, before anything is written.
+  const double min_baseline = kMinBaselineUnits * board.unit_size();
+  if (!(result.baseline >= min_baseline)) {
+    char text[160];
+    std::snprintf(text, sizeof text, "baseline %.6g is under %.3g (units of the %s): the two cameras are at one place",
+                  result.baseline, min_baseline, board.is_chessboard() ? "square size" : "tag size");
+    throw std::runtime_error("--left '" + options.left_glob + "', --right '" + options.right_glob + "': " + text +
+                             "; are the left and right images copies of one camera's? Nothing written");
+  }
   calibration::WriteCalibrationOutputs(options.out, board, result,
                                        {options.camera_name, options.rate_hz});
 

@@ -11,6 +11,8 @@
 #include <thread>
 
 #include "pointguard/app/dds/controller_samples.h"
+#include "pointguard/app/dds/topics.h"
+#include "pointguard/app/dds/writer_watch.h"
 #include "pointguard/app/pipeline/lost_target.h"
 #include "pointguard/app/pipeline/pointing.h"
 #include "pointguard/app/runtime/periodic_thread.h"
@@ -259,9 +261,20 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
       std::fflush(log);
     }
   };
-  while (!done.load(std::memory_order_acquire) && !StopRequested()) {
+  // Another writer of rt/joint_states (a second control-node, a `run` with DDS) interleaves two
+  // robots on the topic: said once, when discovery first shows it.
+  WriterWatch joint_state_writers(participant, std::string(kJointStatesTopic));
+  bool warned_other_writer = false;
+  for (int wake = 0; !done.load(std::memory_order_acquire) && !StopRequested(); ++wake) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     drain();
+    if (!warned_other_writer && wake % 10 == 0 && joint_state_writers.OtherWriters() > 0) {
+      warned_other_writer = true;
+      std::fprintf(log, "control-node: warning: another participant writes %s on domain %u (a second control-node "
+                        "or a run?); subscribers will see two robots interleaved\n",
+                   joint_state_writers.topic().c_str(), options.domain_id);
+      std::fflush(log);
+    }
   }
   control_thread.Join();
   drain();

@@ -7,6 +7,7 @@
 #include "builtin_interfaces/msg/Time.h"
 #include "geometry_msgs/msg/PointStamped.h"
 #include "pointguard/app/dds/topics.h"
+#include "pointguard/app/dds/wire_decode.h"
 #include "pointguard_msgs/msg/CollisionStatus.h"
 #include "pointguard_msgs/msg/Command.h"
 #include "pointguard_msgs/msg/Targets.h"
@@ -504,5 +505,25 @@ template class Reader<PointStampedSample>;
 template class Reader<TargetsSample>;
 template class Reader<CollisionStatusSample>;
 template class Reader<CommandSample>;
+
+template <typename Sample>
+const dds_topic_descriptor_t* TopicDescriptor() {
+  return Wire<Sample>::Descriptor();
+}
+
+template <typename Sample>
+bool DecodeMessage(const void* message, Sample* sample, std::vector<std::string>* names) {
+  return Wire<Sample>::Decode(*static_cast<const typename Wire<Sample>::Message*>(message), sample, names);
+}
+
+#define POINTGUARD_WIRE_DECODE(Sample)                                   \
+  template const dds_topic_descriptor_t* TopicDescriptor<Sample>();     \
+  template bool DecodeMessage<Sample>(const void*, Sample*, std::vector<std::string>*);
+POINTGUARD_WIRE_DECODE(JointStateSample)
+POINTGUARD_WIRE_DECODE(PointStampedSample)
+POINTGUARD_WIRE_DECODE(TargetsSample)
+POINTGUARD_WIRE_DECODE(CollisionStatusSample)
+POINTGUARD_WIRE_DECODE(CommandSample)
+#undef POINTGUARD_WIRE_DECODE
 
 }  // namespace pointguard::app::dds

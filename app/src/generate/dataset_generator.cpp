@@ -1,4 +1,5 @@
 #include "pointguard/app/generate/dataset_generator.h"
+#include "pointguard/app/runtime/stop_signal.h"
 
 #include <chrono>
 #include <cmath>
@@ -156,6 +157,11 @@ GenerateReport GenerateDataset(const GenerateOptions& options,
   datasets::EurocWriter writer(options.out, sequence.rig(), sequence.targets());
   GenerateReport report;
   for (std::size_t k = 0; k < sequence.size(); ++k) {
+    // Between frames: what is written so far is whole frames, a dataset that reads back.
+    if (StopRequested()) {
+      report.stopped_by_signal = true;
+      break;
+    }
     const Clock::time_point render_start = Clock::now();
     const SyntheticSequence::Frame frame = sequence.Render(k);
     const Clock::time_point write_start = Clock::now();

@@ -10,6 +10,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "pointguard/calibration/yaml_merge_keys.h"
+
 namespace pointguard::app {
 namespace {
 
@@ -201,6 +203,7 @@ void ApplyRunConfigText(const std::string& yaml_text, const std::string& source,
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
+  calibration::RejectYamlMergeKeys(root, source);
   if (root.IsNull()) return;  // an empty file overrides nothing
   if (!root.IsMap()) throw std::runtime_error(source + ": the top level is not a mapping of sections");
   std::vector<std::string> seen;

@@ -524,6 +524,9 @@ RunSetup Setup(const RunOptions& o) {
       const double rate = s.reader->rig().rate_hz > 0 ? s.reader->rig().rate_hz : 10.0;
       s.duration_ns = span + static_cast<std::int64_t>(std::llround(1e9 / rate));
       if (o.duration_s) s.duration_ns = std::min(s.duration_ns, static_cast<std::int64_t>(std::llround(*o.duration_s * 1e9)));
+      s.reader->CheckFrameGaps(std::max<std::int64_t>(10'000'000'000, std::llround(100e9 / rate)), s.start_ns + s.duration_ns,
+                               "the run would step its control loop through the whole gap; split the dataset, or end "
+                               "the run before the gap with --duration");
       s.has_truth = !s.reader->ground_truth().empty();
       s.source = std::move(source);
       break;
@@ -584,6 +587,7 @@ LockstepResult RunLockstep(RunSetup& s, ClosedLoop& loop, Recorder& rec, DdsBrid
   LockstepResult result;
   for (LockstepEvent e; schedule.Next(&e);) {
     if (StopRequested()) break;
+    if (s.options.max_ticks && loop.metrics().ticks >= *s.options.max_ticks) break;
     switch (e.kind) {
       case LockstepEvent::Kind::kCapture: {
         FrameTruth truth;
@@ -776,6 +780,8 @@ nlohmann::json RunBlock(const RunSetup& s) {
                         {"targets", s.options.targets},
                         {"start_ns", s.start_ns}};
   if (s.options.duration_s) run["duration_s"] = *s.options.duration_s;
+  // Replay from another working directory finds the dataset by its absolute path.
+  if (s.options.source == SourceKind::kDataset) run["input_absolute"] = fs::absolute(s.options.input).lexically_normal().string();
   run["occlusion_avoidance"] = s.config.sim.occlusion_avoidance;
   run["walk"] = s.config.sim.walk;
   run["has_truth"] = s.has_truth;
@@ -1014,12 +1020,30 @@ void ReplayFromInputs(const ReplayRequest& request, const RunOptions& o, const n
   log.Close();
 }
 
+// The recorded dataset: as recorded (from the working directory the run had), then its
+// absolute path, then relative to the run directory.
+std::string ResolveRecordedDataset(const ReplayRequest& request, const nlohmann::json& run, const std::string& where) {
+  const std::string input = run.value("input", "");
+  std::vector<fs::path> tried = {fs::path(input)};
+  if (run.contains("input_absolute")) tried.push_back(run["input_absolute"].get<std::string>());
+  if (fs::path(input).is_relative()) tried.push_back(fs::path(request.recorded_dir) / input);
+  std::string list;
+  for (const fs::path& path : tried) {
+    std::error_code error;
+    if (fs::is_directory(path, error)) return path.string();
+    list += (list.empty() ? "" : ", ") + path.string();
+  }
+  throw std::runtime_error(where + ": run.input: the recorded dataset '" + input + "' is not a directory (tried " + list +
+                           "); replay needs the dataset the run read");
+}
+
 void ReplayRun(const ReplayRequest& request) {
   const nlohmann::json& run = request.summary.at("run");
   const std::string where = request.recorded_dir + "/summary.json";
   RunOptions o;
   o.source = ParseSourceKind(run.value("source", ""), where);
   o.input = run.value("input", "");
+  if (o.source == SourceKind::kDataset) o.input = ResolveRecordedDataset(request, run, where);
   o.model = run.value("model", "");
   o.calibration = run.value("calibration", "");
   o.targets = run.value("targets", "");
@@ -1039,6 +1063,7 @@ void ReplayRun(const ReplayRequest& request) {
     ReplayFromInputs(request, o, run);
     return;
   }
+  if (request.summary.value("stopped_by_signal", false)) o.max_ticks = request.summary.at("ticks").get<std::int64_t>();
   std::ostringstream quiet;
   RunPipeline(o, quiet);
 }

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "pointguard/app/record/run_dir.h"
 #include "pointguard/app/record/summary.h"
 
 namespace pointguard::app {
@@ -152,8 +153,18 @@ std::vector<std::string> PlotRun(const std::string& run_dir, const std::string& 
   if (!std::filesystem::is_directory(dir)) {
     throw std::runtime_error(run_dir + ": not a run directory (it does not exist)");
   }
+  RequireRunLog(dir, "plot");
   const LogTable log = ReadCsvLog((dir / "log.csv").string());
   if (log.rows() == 0) throw std::runtime_error(log.source() + ": the log has no rows to plot");
+  // Empty panels with exit 0 said nothing was wrong.
+  bool any_finite = false;
+  for (const char* column : {"force_mps", "d_m", "f_d"}) {
+    for (const double v : log.Doubles(column)) any_finite = any_finite || std::isfinite(v);
+  }
+  if (!any_finite) {
+    throw std::runtime_error(log.source() + ": force_mps, d_m and f_d hold no finite value in its " +
+                             std::to_string(log.rows()) + " rows: nothing to plot");
+  }
   const RunPlotParams params = ReadRunPlotParams(run_dir);
   std::filesystem::path normal = std::filesystem::absolute(dir).lexically_normal();
   if (normal.filename().empty()) normal = normal.parent_path();  // "out/" names "out"

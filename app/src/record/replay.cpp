@@ -8,6 +8,7 @@
 
 #include "pointguard/app/record/csv_reader.h"
 #include "pointguard/app/record/log_compare.h"
+#include "pointguard/app/record/run_dir.h"
 #include "pointguard/app/record/summary.h"
 
 namespace pointguard::app {
@@ -79,6 +80,7 @@ int RunReplay(const ReplayOptions& options, std::ostream& out) {
   if (!fs::is_directory(options.run_dir)) {
     throw std::runtime_error(options.run_dir + ": not a run directory (it does not exist)");
   }
+  RequireRunLog(options.run_dir, "replay");
   const std::string recorded_path = (fs::path(options.run_dir) / "log.csv").string();
   const LogTable recorded = ReadCsvLog(recorded_path);
   const std::string replayed_path = options.against.empty() ? ReRun(options) : options.against;

@@ -73,6 +73,7 @@ struct GenerateReport {
   double cpu_seconds = 0;     // processor time of the whole run [s] (one core: <= seconds)
   double render_seconds = 0;  // of which rendering [s]
   double write_seconds = 0;   // of which PNG encoding and csv writing [s]
+  bool stopped_by_signal = false;  // SIGINT/SIGTERM: `frames` whole frames were written
 };
 
 // Throws std::invalid_argument for bad options (naming the option and value) and

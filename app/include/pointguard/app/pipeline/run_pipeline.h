@@ -50,6 +50,8 @@ struct RunOptions {
   bool plots = true;
   // Replay: re-run the controller from a recorded inputs.csv instead of perception.
   std::string replay_inputs;
+  // Replay of a lockstep run stopped by a signal: stop after the ticks that run made.
+  std::optional<std::int64_t> max_ticks;
 };
 
 // Runs and writes OUT; returns summary.json's content. Prints progress and the one-screen
