@@ -31,6 +31,18 @@ target_compile_options(pointguard_warnings INTERFACE
   -Wunused -Woverloaded-virtual -Wimplicit-fallthrough
   $<$<BOOL:${POINTGUARD_WERROR}>:-Werror>)
 
+# Sanitizer builds (make asan, make tsan) instrument every target alike; fuzz builds (make fuzz)
+# add libFuzzer's coverage to them and link tests/fuzz/ against libFuzzer (clang only).
+set(POINTGUARD_SANITIZE "" CACHE STRING "-fsanitize= list for every target, e.g. address,undefined or thread")
+option(POINTGUARD_FUZZ "Build tests/fuzz as libFuzzer binaries (clang)" OFF)
+if(POINTGUARD_SANITIZE)
+  add_compile_options(-fsanitize=${POINTGUARD_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${POINTGUARD_SANITIZE})
+endif()
+if(POINTGUARD_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
 find_package(apriltag REQUIRED)

@@ -4,7 +4,7 @@ BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test bench demo clean
+.PHONY: all deps configure build test bench demo clean asan tsan fuzz
 
 all: build
 
@@ -28,6 +28,40 @@ bench: deps
 
 demo: build
 	@bash tools/demo.sh $(BUILD_DIR)/bin/pointguard
+
+# Sanitizer builds, each in its own build directory with clang (docs/input-safety.md).
+# asan: ASan + UBSan over the whole suite, with the fuzz targets as libFuzzer binaries (their
+# smoke runs are part of the suite). tsan: TSan over the threaded tests only.
+SAN_CC ?= clang-14
+SAN_CXX ?= clang++-14
+SAN_JOBS ?= 2
+SAN_FLAGS = -DCMAKE_C_COMPILER=$(SAN_CC) -DCMAKE_CXX_COMPILER=$(SAN_CXX) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" $(CMAKE_FLAGS)
+ASAN_DIR ?= build-asan
+TSAN_DIR ?= build-tsan
+SAN_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tools/lsan.supp
+TSAN_TESTS ?= runtime|Runtime|Dds|dds_|PipelineRealtime|Recorder|Loop|Spsc|PeriodicThread|StopSignal|Clock
+
+asan: deps
+	@cmake -S . -B $(ASAN_DIR) $(SAN_FLAGS) -DPOINTGUARD_SANITIZE=address,undefined -DPOINTGUARD_FUZZ=ON >/dev/null
+	@cmake --build $(ASAN_DIR) -j $(SAN_JOBS)
+	@cd $(ASAN_DIR) && $(SAN_ENV) ctest --output-on-failure -j $(SAN_JOBS) --timeout 1800
+
+tsan: deps
+	@cmake -S . -B $(TSAN_DIR) $(SAN_FLAGS) -DPOINTGUARD_SANITIZE=thread >/dev/null
+	@cmake --build $(TSAN_DIR) -j $(SAN_JOBS) --target pointguard app_tests
+	@cd $(TSAN_DIR) && TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$(CURDIR)/tools/tsan.supp" \
+	  ctest --output-on-failure -j $(SAN_JOBS) --timeout 1800 -R '$(TSAN_TESTS)'
+
+# libFuzzer on every target for FUZZ_SECONDS each (two at a time), from its seeds into
+# $(ASAN_DIR)/fuzz-corpus/NAME; crashes land there as crash-* files.
+FUZZ_SECONDS ?= 60
+FUZZ_PARALLEL ?= 2
+fuzz: deps
+	@cmake -S . -B $(ASAN_DIR) $(SAN_FLAGS) -DPOINTGUARD_SANITIZE=address,undefined -DPOINTGUARD_FUZZ=ON >/dev/null
+	@cmake --build $(ASAN_DIR) -j $(SAN_JOBS) --target $$(ls tests/fuzz/*_fuzz.cpp | sed 's|.*/\(.*\)_fuzz.cpp|fuzz_\1|')
+	@bash tools/fuzz.sh $(ASAN_DIR) $(FUZZ_SECONDS) $(FUZZ_PARALLEL)
 
 clean:
 	rm -rf $(BUILD_DIR)

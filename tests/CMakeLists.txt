@@ -57,7 +57,7 @@ function(pointguard_add_cli_test name)
   endif()
 endfunction()
 
-set(POINTGUARD_TEST_FOLDERS control calibration datasets perception robot_sim app regression)
+set(POINTGUARD_TEST_FOLDERS control calibration datasets perception robot_sim app regression fuzz)
 if(POINTGUARD_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   list(APPEND POINTGUARD_TEST_FOLDERS bench)

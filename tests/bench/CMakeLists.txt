@@ -9,3 +9,7 @@ foreach(source ${POINTGUARD_BENCHES})
     target_compile_definitions(bench_${name} PRIVATE POINTGUARD_HAVE_FCL=1)
   endif()
 endforeach()
+# The PNG decision: libspng and libpng beside the datasets' own decoder.
+pkg_check_modules(spng REQUIRED IMPORTED_TARGET spng)
+pkg_check_modules(libpng REQUIRED IMPORTED_TARGET libpng)
+target_link_libraries(bench_png_decode PRIVATE PkgConfig::spng PkgConfig::libpng)

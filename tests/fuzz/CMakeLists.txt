@@ -1,0 +1,60 @@
+# One fuzz target per input boundary (docs/input-safety.md): <name>_fuzz.cpp defines the
+# libFuzzer entry point, corpus/<name>/ holds its small committed seeds and regressions/<name>/
+# every crashing input found so far (each a regression test).
+#   POINTGUARD_FUZZ=ON (clang; `make asan` and `make fuzz` build it): libFuzzer binaries, and
+#     ctest fuzz.<name>.smoke runs each for POINTGUARD_FUZZ_SMOKE_SECONDS on a scratch copy of
+#     its corpus, after replaying its regressions.
+#   otherwise (gcc): the same entry points under replay_main.cpp; ctest fuzz.<name>.replay runs
+#     every seed and regression once.
+set(POINTGUARD_FUZZ_SMOKE_SECONDS 5 CACHE STRING "seconds of libFuzzer per target in the ctest smoke run")
+
+# pointguard_add_fuzz(NAME LIBS ...)
+function(pointguard_add_fuzz name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  set(target fuzz_${name})
+  if(POINTGUARD_FUZZ)
+    add_executable(${target} ${name}_fuzz.cpp)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(${target} ${name}_fuzz.cpp replay_main.cpp)
+  endif()
+  target_link_libraries(${target} PRIVATE ${ARG_LIBS} pointguard::warnings)
+  target_compile_definitions(${target} PRIVATE POINTGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin/fuzz)
+  set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+  set(replayed ${corpus})
+  if(EXISTS ${regressions})
+    list(APPEND replayed ${regressions})
+  endif()
+  if(POINTGUARD_FUZZ)
+    set(scratch ${PROJECT_BINARY_DIR}/fuzz-corpus/${name})
+    add_test(NAME fuzz.${name}.smoke
+             COMMAND ${CMAKE_COMMAND} -E env CYCLONEDDS_URI=${POINTGUARD_DDS_LOOPBACK_URI}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/smoke.sh $<TARGET_FILE:${target}> ${corpus} ${regressions} ${scratch}
+                     ${POINTGUARD_FUZZ_SMOKE_SECONDS})
+    set_tests_properties(fuzz.${name}.smoke PROPERTIES LABELS fuzz TIMEOUT 300)
+  elseif(EXISTS ${corpus})  # the DDS seeds come from fuzz_write_dds_seeds (below)
+    add_test(NAME fuzz.${name}.replay COMMAND ${target} ${replayed})
+    set_tests_properties(fuzz.${name}.replay PROPERTIES LABELS fuzz ENVIRONMENT "${POINTGUARD_TEST_ENV}")
+  endif()
+endfunction()
+
+pointguard_add_fuzz(png_decode LIBS pointguard::datasets)
+pointguard_add_fuzz(cam_csv LIBS pointguard::datasets)
+pointguard_add_fuzz(targets_yaml LIBS pointguard::datasets)
+pointguard_add_fuzz(truth_csv LIBS pointguard::datasets)
+pointguard_add_fuzz(calibration_yaml LIBS pointguard::calibration)
+pointguard_add_fuzz(run_config LIBS pointguard::app)
+pointguard_add_fuzz(scenario LIBS pointguard::robot_sim)
+pointguard_add_fuzz(robot_model LIBS pointguard::robot_sim)
+pointguard_add_fuzz(dds_targets LIBS pointguard::app)
+pointguard_add_fuzz(dds_command LIBS pointguard::app)
+pointguard_add_fuzz(dds_joint_state LIBS pointguard::app)
+
+# The DDS targets' seeds are written by this program (run once by hand; the seeds are committed).
+if(NOT POINTGUARD_FUZZ)
+  add_executable(fuzz_write_dds_seeds write_dds_seeds.cpp)
+  target_link_libraries(fuzz_write_dds_seeds PRIVATE pointguard::app)
+  set_target_properties(fuzz_write_dds_seeds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin/fuzz)
+endif()
