@@ -14,3 +14,7 @@ endforeach()
 find_package(orocos_kdl REQUIRED)
 target_link_libraries(bench_urdf_kinematics PRIVATE ${orocos_kdl_LIBRARIES})
 target_include_directories(bench_urdf_kinematics PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+# The PNG decision: libspng and libpng beside the datasets' own decoder.
+pkg_check_modules(spng REQUIRED IMPORTED_TARGET spng)
+pkg_check_modules(libpng REQUIRED IMPORTED_TARGET libpng)
+target_link_libraries(bench_png_decode PRIVATE PkgConfig::spng PkgConfig::libpng)

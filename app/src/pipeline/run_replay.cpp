@@ -1,6 +1,8 @@
 // `pointguard replay` of a run: a lockstep run re-runs from its sources, a real-time run from
 // the hand-offs it recorded.
+#include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -73,12 +75,31 @@ void ReplayFromInputs(const ReplayRequest& request, const RunOptions& o, const n
   log.Close();
 }
 
+// The recorded dataset: as recorded (from the working directory the run had), then its
+// absolute path, then relative to the run directory.
+std::string ResolveRecordedDataset(const ReplayRequest& request, const nlohmann::json& run, const std::string& where) {
+  namespace fs = std::filesystem;
+  const std::string input = run.value("input", "");
+  std::vector<fs::path> tried = {fs::path(input)};
+  if (run.contains("input_absolute")) tried.push_back(run["input_absolute"].get<std::string>());
+  if (fs::path(input).is_relative()) tried.push_back(fs::path(request.recorded_dir) / input);
+  std::string list;
+  for (const fs::path& path : tried) {
+    std::error_code error;
+    if (fs::is_directory(path, error)) return path.string();
+    list += (list.empty() ? "" : ", ") + path.string();
+  }
+  throw std::runtime_error(where + ": run.input: the recorded dataset '" + input + "' is not a directory (tried " + list +
+                           "); replay needs the dataset the run read");
+}
+
 void ReplayRun(const ReplayRequest& request) {
   const nlohmann::json& run = request.summary.at("run");
   const std::string where = request.recorded_dir + "/summary.json";
   RunOptions o;
   o.source = ParseSourceKind(run.value("source", ""), where);
   o.input = run.value("input", "");
+  if (o.source == SourceKind::kDataset) o.input = ResolveRecordedDataset(request, run, where);
   o.model = run.value("model", "");
   o.calibration = run.value("calibration", "");
   o.targets = run.value("targets", "");
@@ -98,6 +119,7 @@ void ReplayRun(const ReplayRequest& request) {
     ReplayFromInputs(request, o, run);
     return;
   }
+  if (request.summary.value("stopped_by_signal", false)) o.max_ticks = request.summary.at("ticks").get<std::int64_t>();
   std::ostringstream quiet;
   RunPipeline(o, quiet);
 }

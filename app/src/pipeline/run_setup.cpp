@@ -89,6 +89,9 @@ RunSetup Setup(const RunOptions& o) {
       const double rate = s.reader->rig().rate_hz > 0 ? s.reader->rig().rate_hz : 10.0;
       s.duration_ns = span + static_cast<std::int64_t>(std::llround(1e9 / rate));
       if (o.duration_s) s.duration_ns = std::min(s.duration_ns, static_cast<std::int64_t>(std::llround(*o.duration_s * 1e9)));
+      s.reader->CheckFrameGaps(std::max<std::int64_t>(10'000'000'000, std::llround(100e9 / rate)), s.start_ns + s.duration_ns,
+                               "the run would step its control loop through the whole gap; split the dataset, or end "
+                               "the run before the gap with --duration");
       s.has_truth = !s.reader->ground_truth().empty();
       s.source = std::move(source);
       break;

@@ -1,6 +1,7 @@
 #include "run_summary.h"
 
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 #include "pointguard/app/record/summary.h"
@@ -25,6 +26,10 @@ nlohmann::json RunBlock(const RunSetup& s) {
                         {"targets", s.options.targets},
                         {"start_ns", s.start_ns}};
   if (s.options.duration_s) run["duration_s"] = *s.options.duration_s;
+  // Replay from another working directory finds the dataset by its absolute path.
+  if (s.options.source == SourceKind::kDataset) {
+    run["input_absolute"] = std::filesystem::absolute(s.options.input).lexically_normal().string();
+  }
   run["occlusion_avoidance"] = s.config.sim.occlusion_avoidance;
   run["walk"] = s.config.sim.walk;
   run["has_truth"] = s.has_truth;
