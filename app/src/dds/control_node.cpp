@@ -220,7 +220,11 @@ ControlNodeReport RunControlNode(const ControlNodeOptions& options, std::FILE* l
     const control::StepResult& result = controller.Step(sim.q());
     if (result.status != control::StepStatus::kOk) ++report.invalid_steps;
     const bool any_goal = hands[0].has_goal || hands[1].has_goal;
-    sim.Integrate(any_goal ? result.qdot : hold);
+    if (any_goal) {
+      sim.Integrate(result.qdot);
+    } else {
+      sim.Integrate(hold);
+    }
     if (result.num_evaluated > 0) report.min_clearance = std::min(report.min_clearance, result.d);
     controller.world().Evaluate(controller.world().pairs().first(num_robot_pairs), config.d_a, self_report);
     if (self_report.num_evaluated > 0) {

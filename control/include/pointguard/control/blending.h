@@ -1,10 +1,9 @@
 #pragma once
-// The blending coefficient, zones and virtual force of the paper (Eq. 1, 3, 14).
+// The blend of the paper (Eq. 1), its coefficient and zones (Eq. 14) and the virtual force (Eq. 3).
 //
-// Pure functions of the closest distance d. f(d) is clamped to [0, 1] (PAPER_NOTES.md: Eq. 14
-// as printed grows past 1 below d_b; the text says the orange zone is collision avoidance
-// only). f is continuous in d, so the blend of Eq. 1 never jumps because d crosses a zone
-// boundary; jumps can only come from the closest pair's direction changing.
+// f(d) is clamped to [0, 1]: Eq. 14 as printed grows past 1 below d_b, while the text makes the
+// orange zone collision avoidance only (docs/paper-notes.md). f is continuous in d, so Eq. 1
+// never jumps because d crosses a zone boundary, only when the closest pair's direction changes.
 
 namespace pointguard::control {
 
@@ -35,5 +34,11 @@ inline Zone ZoneOf(double d, double d_a, double d_b) {
 
 // Eq. 3: F = k (d_a - d) below d_a, else 0. With k in 1/s, F is a separation speed in m/s.
 inline double VirtualForce(double d, double d_a, double k) { return d < d_a ? k * (d_a - d) : 0.0; }
+
+// Eq. 1: qdot = f qdot_ca + (1 - f) qdot_wbm.
+template <typename Vector>
+void BlendVelocity(double f, const Vector& qdot_ca, const Vector& qdot_wbm, Vector& qdot) {
+  qdot = f * qdot_ca + (1.0 - f) * qdot_wbm;
+}
 
 }  // namespace pointguard::control

@@ -87,7 +87,9 @@ class SelectivelyDampedInverse {
 // J# of m <= kMaxAvoidRows rows with per-row weights w in (0, 1]: D = diag(mu^2 / w).
 class RowDampedInverse {
  public:
-  void Compute(const AvoidJacobian& J, const JointVector& w_inv, const AvoidVector& row_weight,
+  // J: m rows of an AvoidJacobian (the matrix or its top rows).
+  template <typename Derived>
+  void Compute(const Eigen::MatrixBase<Derived>& J, const JointVector& w_inv, const AvoidVector& row_weight,
                double mu) {
     rows_ = static_cast<int>(J.rows());
     WinvJt_.resize(J.cols(), J.rows());
