@@ -97,7 +97,11 @@ const LoopTick& ControlLoop::Tick(double t_walk_s, bool move) {
   MeasurePairs();
   if (measures_.line_of_sight) MeasureLineOfSight(r);
 
-  sim_.Integrate(move ? r.qdot : hold_);
+  if (move) {
+    sim_.Integrate(r.qdot);
+  } else {
+    sim_.Integrate(hold_);
+  }
   if (!sim_.q().allFinite()) ++metrics_.nan_count;
   metrics_.position_clamps = sim_.counters().position_clamps;
   metrics_.velocity_clamps = sim_.counters().velocity_clamps;

@@ -16,9 +16,7 @@ inline control::Hand ToControlHand(datasets::Hand hand) {
 inline datasets::Hand ToDatasetsHand(control::Hand hand) {
   return hand == control::Hand::kLeft ? datasets::Hand::kLeft : datasets::Hand::kRight;
 }
-// 0 for the right hand, 1 for the left (the order of control::kHands); any other value, as a
-// received sample may hold before a gate has checked it, counts as the right hand.
-inline std::size_t HandIndex(control::Hand hand) { return hand == control::Hand::kLeft ? 1 : 0; }
-inline std::size_t HandIndex(datasets::Hand hand) { return HandIndex(ToControlHand(hand)); }
+// control::HandIndex for a control::Hand; a targets file's hand by the same order.
+inline std::size_t HandIndex(datasets::Hand hand) { return control::HandIndex(ToControlHand(hand)); }
 
 }  // namespace pointguard::app

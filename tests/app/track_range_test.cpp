@@ -1,3 +1,4 @@
+// Lives in tests/app: it renders its dataset with the app's generator.
 // Acceptance of `track` at range: the `step_away` pair (7 cm tag36h11, 1 m to 3 m in 0.25 m
 // steps) in front of a 752x480 rig with EuRoC's intrinsics and distortion, on another seed
 // and noise than the one the policy was tuned on (seed 1, noise 1), measured against plain
