@@ -30,7 +30,7 @@ LockstepResult RunLockstep(RunSetup& s, ClosedLoop& loop, Recorder& rec, DdsBrid
   LockstepResult result;
   for (LockstepEvent e; schedule.Next(&e);) {
     if (StopRequested()) break;
-    if (s.options.max_ticks && loop.metrics().ticks >= *s.options.max_ticks) break;
+    if (s.options.max_ticks && loop.loop_metrics().ticks >= *s.options.max_ticks) break;
     switch (e.kind) {
       case LockstepEvent::Kind::kCapture: {
         FrameTruth truth;
