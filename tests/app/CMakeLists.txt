@@ -51,7 +51,7 @@ pointguard_add_cli_test(dds_control_node_head_cameras COMMAND control-node --dur
 
 # The reaching benchmark from the command line: a small run of both modes, and bad options.
 pointguard_add_cli_test(reach_small_run COMMAND reach --goals 2 --seed 5 --mode all --out ${PROJECT_BINARY_DIR}/test-out/reach
-  PASS_REGEX "paper: success .*multi-pair: success .*trials.csv")
+  PASS_REGEX "multi-pair: success .*paper: success .*trials.csv")
 pointguard_add_cli_test(reach_unknown_mode_fails COMMAND reach --goals 2 --mode fastest --out ${PROJECT_BINARY_DIR}/test-out/reach-bad
   WILL_FAIL)
 pointguard_add_cli_test(reach_unknown_mode_message COMMAND reach --goals 2 --mode fastest --out ${PROJECT_BINARY_DIR}/test-out/reach-bad

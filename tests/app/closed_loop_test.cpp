@@ -85,7 +85,12 @@ TEST(ClosedLoop, ATargetWhosePredictionIsNoLongerTrustedIsHandedOnAsLost) {
     loop.Tick(tick, t_ns, 0);
     const perception::TrackedTarget predicted = perception::PredictTrack(track, tracking, t_ns);
     lost = loop.track_state()[0] == perception::TrackState::kLost;
-    EXPECT_EQ(lost, predicted.position_sigma_m > tracking.max_coast_sigma_m) << "tick " << tick;
+    // PredictTrack reports a lost target at its last sighting (with that sighting's sigma), so
+    // the state says when the bound was passed; every prediction handed on is within it.
+    EXPECT_EQ(lost, predicted.state == perception::TrackState::kLost) << "tick " << tick;
+    if (!lost) {
+      EXPECT_LE(predicted.position_sigma_m, tracking.max_coast_sigma_m) << "tick " << tick;
+    }
   }
   EXPECT_TRUE(lost) << "lost well before lost_after_s";
 }

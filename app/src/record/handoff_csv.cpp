@@ -10,6 +10,9 @@ constexpr std::array<const char*, control::kNumHands> kHandPrefix = {"right_", "
 constexpr std::array<const char*, 10> kTrackColumns = {"has", "id", "initialized", "t_ns", "x0",
                                                        "x1",  "x2", "x3",          "x4",   "x5"};
 constexpr int kPoseColumns = 12;  // X_WF: the rotation row-major, then the translation
+// After both hands' tracks, so that older files keep their columns: whether the latest frame
+// sighted each target and its covariance (row-major), which decide when a prediction is lost.
+constexpr int kCovarianceColumns = 36;
 
 }  // namespace
 
@@ -18,6 +21,10 @@ std::vector<std::string> HandoffColumns() {
   for (int k = 0; k < kPoseColumns; ++k) columns.push_back("X_WF_" + std::to_string(k));
   for (const char* hand : kHandPrefix) {
     for (const char* c : kTrackColumns) columns.push_back(std::string(hand) + c);
+  }
+  for (const char* hand : kHandPrefix) {
+    columns.push_back(std::string(hand) + "visible");
+    for (int k = 0; k < kCovarianceColumns; ++k) columns.push_back(std::string(hand) + "P" + std::to_string(k));
   }
   return columns;
 }
@@ -40,6 +47,11 @@ void FillHandoffRow(std::int64_t tick, std::int64_t now_ns, const TargetHandoff&
     row.Set(c++, t.t_ns);
     for (int k = 0; k < 6; ++k) row.Set(c++, t.x[k]);
   }
+  for (std::size_t hand = 0; hand < control::kNumHands; ++hand) {
+    const perception::TargetTrack& t = h.tracks[hand];
+    row.Set(c++, t.visible ? 1 : 0);
+    for (int k = 0; k < kCovarianceColumns; ++k) row.Set(c++, t.P(k / 6, k % 6));
+  }
 }
 
 std::vector<RecordedHandoff> ReadHandoffs(const LogTable& inputs) {
@@ -50,6 +62,8 @@ std::vector<RecordedHandoff> ReadHandoffs(const LogTable& inputs) {
   struct HandColumns {
     std::vector<std::int64_t> has, id, initialized, t_ns;
     std::array<std::vector<double>, 6> x;
+    std::vector<std::int64_t> visible;  // empty in files written before these columns
+    std::array<std::vector<double>, kCovarianceColumns> P;
   };
   std::array<HandColumns, control::kNumHands> hands;
   for (std::size_t h = 0; h < control::kNumHands; ++h) {
@@ -59,6 +73,10 @@ std::vector<RecordedHandoff> ReadHandoffs(const LogTable& inputs) {
     hands[h].initialized = inputs.Int64s(p + "initialized");
     hands[h].t_ns = inputs.Int64s(p + "t_ns");
     for (int k = 0; k < 6; ++k) hands[h].x[static_cast<std::size_t>(k)] = inputs.Doubles(p + "x" + std::to_string(k));
+    if (inputs.HasColumn(p + "visible")) {
+      hands[h].visible = inputs.Int64s(p + "visible");
+      for (int k = 0; k < kCovarianceColumns; ++k) hands[h].P[static_cast<std::size_t>(k)] = inputs.Doubles(p + "P" + std::to_string(k));
+    }
   }
   std::vector<RecordedHandoff> out(inputs.rows());
   for (std::size_t i = 0; i < out.size(); ++i) {
@@ -80,6 +98,11 @@ std::vector<RecordedHandoff> ReadHandoffs(const LogTable& inputs) {
       t.initialized = hands[hand].initialized[i] != 0;
       t.t_ns = hands[hand].t_ns[i];
       for (int k = 0; k < 6; ++k) t.x[k] = hands[hand].x[static_cast<std::size_t>(k)][i];
+      // An older file knows no sightings: its tracks count as sighted, as they were replayed then.
+      t.visible = hands[hand].visible.empty() || hands[hand].visible[i] != 0;
+      if (!hands[hand].visible.empty()) {
+        for (int k = 0; k < kCovarianceColumns; ++k) t.P(k / 6, k % 6) = hands[hand].P[static_cast<std::size_t>(k)][i];
+      }
     }
   }
   return out;
