@@ -1,6 +1,7 @@
 #include "pointguard/app/scenario_report.h"
 
 #include <algorithm>
+#include <type_traits>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -87,18 +88,14 @@ nlohmann::json StepTimesJson(std::vector<double> samples_us) {
 }
 
 nlohmann::json ControllerParamsJson(const control::ControllerConfig& c) {
-  nlohmann::json p = {
-      {"d_a", c.d_a}, {"d_b", c.d_b}, {"k", c.k}, {"mode", control::AvoidanceModeName(c.mode)}, {"dt", c.dt},
-      {"task_gain", c.task_gain}, {"gaze_gain", c.gaze_gain}, {"max_task_speed", c.max_task_speed},
-      {"trajectory_speed", c.trajectory_speed}, {"trajectory_acceleration", c.trajectory_acceleration},
-      {"damping_epsilon", c.damping_epsilon}, {"max_damping", c.max_damping}, {"alpha_jc", c.alpha_jc},
-      {"alpha_ca", c.alpha_ca}, {"d_safe", c.d_safe}, {"alpha_t", c.alpha_t},
-      {"avoidance_damping", c.avoidance_damping}, {"torso_translation_mobility", c.torso_translation_mobility},
-      {"torso_rotation_mobility", c.torso_rotation_mobility}, {"head_mobility", c.head_mobility},
-      {"arm_mobility", c.arm_mobility}, {"gaze_task_weight", c.gaze_task_weight},
-      {"safety_filter", c.safety_filter}, {"contact_goals", c.contact_goals}, {"damper_speed", c.damper_speed},
-      {"damper_stop", c.damper_stop}, {"joint_limit_rate", c.joint_limit_rate}, {"gaze_margin", c.gaze_margin},
-      {"gaze_radius", c.gaze_radius}, {"grasp_radius", c.grasp_radius}, {"max_target_range", c.max_target_range}};
+  nlohmann::json p = nlohmann::json::object();
+  control::ControllerConfig::VisitFields(c, [&](const char* name, const auto& value, const control::FieldSpec&) {
+    if constexpr (std::is_same_v<std::remove_cvref_t<decltype(value)>, control::AvoidanceMode>) {
+      p[name] = control::AvoidanceModeName(value);
+    } else {
+      p[name] = value;
+    }
+  });
   return p;
 }
 

@@ -69,12 +69,15 @@ Controller::Controller(const RobotModel& model, const ControllerConfig& config)
     throw ModelError("model '" + model.name() + "': " + std::to_string(n_) + " joints; the controller takes at most " +
                      std::to_string(kMaxJoints));
   }
-  tip_point_[Index(Hand::kRight)] = model.PointIndex(config_.right_tip);
-  tip_point_[Index(Hand::kLeft)] = model.PointIndex(config_.left_tip);
-  camera_point_ = model.PointIndex(config_.camera);
-  const Vector3d axis_L = config_.optical_axis_L.normalized();
-  config_.optical_axis_L = axis_L;
-  std::tie(gaze_b1_L_, gaze_b2_L_) = Perpendiculars(axis_L);
+  if (model.end_effectors().size() != static_cast<size_t>(kNumHands)) {
+    throw ModelError("model '" + model.name() + "': the controller points with " + std::to_string(kNumHands) +
+                     " end-effectors (right, left); the model declares " + std::to_string(model.end_effectors().size()));
+  }
+  for (const Hand hand : kHands) tip_point_[Index(hand)] = model.end_effectors()[Index(hand)].tip_point;
+  camera_point_ = model.camera().point;
+  gaze_task_ = camera_point_ >= 0 && !model.RoleJoints(JointRole::kGaze).empty();
+  optical_axis_L_ = model.camera().optical_axis_L;
+  std::tie(gaze_b1_L_, gaze_b2_L_) = Perpendiculars(optical_axis_L_);
 
   controlled_ = JointVector::Zero(n_);
   avoidance_ = JointVector::Zero(n_);
@@ -82,43 +85,29 @@ Controller::Controller(const RobotModel& model, const ControllerConfig& config)
   q_centre_ = model.centre_configuration();
   for (int j = 0; j < n_; ++j) {
     const Joint& joint = model.joint(j);
-    if (joint.group == "heel") continue;  // walking moves these, never the controller
+    if (joint.role == JointRole::kBase) continue;  // walking moves these, never the controller
     controlled_[j] = 1.0;
     avoidance_[j] = joint.avoidance ? 1.0 : 0.0;
-    if (joint.group == "torso") {
-      base_mobility_[j] = joint.type == JointType::kPrismatic ? config_.torso_translation_mobility
-                                                              : config_.torso_rotation_mobility;
-    } else if (joint.group == "head") {
-      base_mobility_[j] = config_.head_mobility;
-    } else {
-      base_mobility_[j] = config_.arm_mobility;
+    switch (joint.role) {
+      case JointRole::kBody:
+        base_mobility_[j] = joint.type == JointType::kPrismatic ? config_.torso_translation_mobility
+                                                                : config_.torso_rotation_mobility;
+        break;
+      case JointRole::kGaze: base_mobility_[j] = config_.head_mobility; break;
+      case JointRole::kLimb:
+      case JointRole::kBase: base_mobility_[j] = config_.arm_mobility; break;
     }
   }
   if (avoidance_.sum() == 0.0) throw ModelError("model '" + model.name() + "': no joint is marked avoidance");
   mobility_ = base_mobility_;
   avoid_mobility_ = mobility_.cwiseProduct(avoidance_);
 
-  // Each hand's limb: its own segment and its forearm's; the torso: the upper body's segments.
-  std::array<int, kNumHands> hand_link{};
-  std::array<std::array<int, 2>, kNumHands> limb{};
-  std::array<std::array<int, 2>, kNumHands> held_links{};
-  for (const Hand hand : kHands) {
-    const size_t h = Index(hand);
-    hand_link[h] = model.points()[static_cast<size_t>(tip_point_[h])].link;
-    const int forearm_link = hand_link[h] == kWorld ? kWorld : model.joint(hand_link[h]).parent;
-    held_links[h] = {hand_link[h], forearm_link};
-    limb[h] = {-1, -1};
-    for (int s = 0; s < world_.num_segments(); ++s) {
-      if (world_.segment_link(s) == hand_link[h] && limb[h][0] < 0) limb[h][0] = s;
-      if (world_.segment_link(s) == forearm_link && forearm_link != kWorld && limb[h][1] < 0) limb[h][1] = s;
-    }
-  }
-  std::vector<int> torso;
-  for (int s = 0; s < world_.num_segments(); ++s) {
-    if (world_.segment_link(s) == model.upper_body_link()) torso.push_back(s);
-  }
-  contacts_ = ContactGoals(world_, {limb[0], limb[1]}, torso);
-  virtual_ = VirtualSegments(model, world_, hand_link, {held_links[0], held_links[1]});
+  // The limbs and the torso as the model declares them (the world's first segments are the
+  // model's, in its order).
+  const EndEffector& right = model.end_effectors()[0];
+  const EndEffector& left = model.end_effectors()[1];
+  contacts_ = ContactGoals(world_, {right.limb_segments, left.limb_segments}, model.torso_segments());
+  virtual_ = VirtualSegments(model, world_, {right.link, left.link}, {right.limb_links, left.limb_links});
 
   yellow_.resize(static_cast<size_t>(report_.capacity()));
   for (auto& g : goal_) g.setZero();
@@ -134,6 +123,7 @@ Controller::Controller(const RobotModel& model, const ControllerConfig& config)
   q_ = JointVector::Zero(n_);
   task_.J = RowsJacobian<kTaskRows>::Zero(kTaskRows, n_);
   task_.W_t.segment<2>(6).setConstant(config_.gaze_task_weight);
+  hand_task_.J = RowsJacobian<kHandRows>::Zero(kHandRows, n_);
   J_point_.resize(3, n_);
   J_omega_.resize(3, n_);
   J_y_.resize(1, n_);
@@ -186,17 +176,10 @@ const StepResult& Controller::Step(const Eigen::Ref<const Eigen::VectorXd>& q) {
 
   JointLimitMobility(model_, q_, base_mobility_, mobility_);
   avoid_mobility_ = mobility_.cwiseProduct(avoidance_);
-  BuildTasks();
-  FillAvoidRows();
-  WholeBodyMotion();
-  ScaleToVelocityLimits(qdot_wbm_);
-  if (r.f > 0.0) {
-    CollisionAvoidance();
-    ScaleToVelocityLimits(qdot_ca_);
-    BlendVelocity(r.f, qdot_ca_, qdot_wbm_, qdot_blend_);
+  if (gaze_task_) {
+    StepTasks(task_);
   } else {
-    r.num_avoid_rows = 0;
-    qdot_blend_ = qdot_wbm_;
+    StepTasks(hand_task_);
   }
   Filter();
   if (!r.qdot.allFinite()) {
@@ -231,11 +214,17 @@ void Controller::UpdateTargets() {
 }
 
 void Controller::UpdateGazeCapsules() {
-  const Vector3d p_WC = virtual_.has_fixed_origin()
-                            ? Vector3d(kinematics_.X_WB() * virtual_.p_B_origin())
-                            : kinematics_.PointInWorld(model_.points()[static_cast<size_t>(camera_point_)]);
+  // From a point fixed in B when one is set, else from the camera (none: no capsules).
+  Vector3d p_WC = Vector3d::Zero();
+  const bool has_origin = virtual_.has_fixed_origin() || camera_point_ >= 0;
+  if (virtual_.has_fixed_origin()) {
+    p_WC = kinematics_.X_WB() * virtual_.p_B_origin();
+  } else if (camera_point_ >= 0) {
+    p_WC = kinematics_.PointInWorld(model_.points()[static_cast<size_t>(camera_point_)]);
+  }
   const GazeCapsuleParameters p{config_.gaze_margin, config_.gaze_radius, config_.grasp_radius};
-  virtual_.UpdateGazeCapsules(world_, &p_WC, has_goal_, goal_, result_.error_m, p, result_.gaze_capsule_on);
+  virtual_.UpdateGazeCapsules(world_, has_origin ? &p_WC : nullptr, has_goal_, goal_, result_.error_m, p,
+                              result_.gaze_capsule_on);
 }
 
 ContactGoalParameters Controller::contact_parameters() const {
@@ -246,7 +235,7 @@ void Controller::UpdateContactGoals() {
   StepResult& r = result_;
   std::array<HandGoal, kNumHands> goals;
   for (size_t h = 0; h < kNumHands; ++h) goals[h] = {has_goal_[h], goal_[h], trajectory_[h].position()};
-  const Vector3d forward_W = kinematics_.X_WL(model_.upper_body_link()).linear().col(0);
+  const Vector3d forward_W = kinematics_.X_WL(model_.upper_body_link()).linear() * model_.torso_forward_U();
   contacts_.Update(world_, goals, forward_W, contact_parameters());
   for (const Hand hand : kHands) {
     const ContactGoal& goal = contacts_.goal(hand);
@@ -287,7 +276,25 @@ void Controller::SelectPairs() {
   r.yellow_pairs = {yellow_.data(), static_cast<size_t>(num_yellow_)};
 }
 
-void Controller::BuildTasks() {
+template <int Rows>
+void Controller::StepTasks(TaskSpace<Rows>& task) {
+  StepResult& r = result_;
+  BuildTasks(task);
+  FillAvoidRows();
+  WholeBodyMotion(task);
+  ScaleToVelocityLimits(qdot_wbm_);
+  if (r.f > 0.0) {
+    CollisionAvoidance(task);
+    ScaleToVelocityLimits(qdot_ca_);
+    BlendVelocity(r.f, qdot_ca_, qdot_wbm_, qdot_blend_);
+  } else {
+    r.num_avoid_rows = 0;
+    qdot_blend_ = qdot_wbm_;
+  }
+}
+
+template <int Rows>
+void Controller::BuildTasks(TaskSpace<Rows>& task) {
   StepResult& r = result_;
   for (const Hand hand : kHands) {
     const size_t h = Index(hand);
@@ -297,17 +304,21 @@ void Controller::BuildTasks() {
       // The hand's surface point closest to the contact point reaches for it: with the tip the
       // rigid forearm-hand rod would touch with its wrist end first and stop short.
       PointTaskRows(model_, kinematics_, link, r.p_W_hand_surface[h], r.p_W_contact[h], nullptr, controlled_,
-                    config_.task_gain, config_.max_task_speed, J_point_, row, task_);
+                    config_.task_gain, config_.max_task_speed, J_point_, row, task);
     } else {
       const Vector3d v_ref = trajectory_[h].velocity();
       PointTaskRows(model_, kinematics_, link, r.p_W_hand[h], trajectory_[h].position(), &v_ref, controlled_,
-                    config_.task_gain, config_.max_task_speed, J_point_, row, task_);
+                    config_.task_gain, config_.max_task_speed, J_point_, row, task);
     }
   }
   r.p_W_gaze = has_gaze_point_ ? gaze_point_ : Vector3d(0.5 * (goal_[0] + goal_[1]));
-  const BodyPoint& camera = model_.points()[static_cast<size_t>(camera_point_)];
-  r.gaze_error_rad = GazeTaskRows(model_, kinematics_, camera, config_.optical_axis_L, gaze_b1_L_, gaze_b2_L_,
-                                  r.p_W_gaze, controlled_, config_.gaze_gain, J_point_, J_omega_, 6, task_);
+  if constexpr (Rows == kTaskRows) {
+    const BodyPoint& camera = model_.points()[static_cast<size_t>(camera_point_)];
+    r.gaze_error_rad = GazeTaskRows(model_, kinematics_, camera, optical_axis_L_, gaze_b1_L_, gaze_b2_L_, r.p_W_gaze,
+                                    controlled_, config_.gaze_gain, J_point_, J_omega_, 3 * kNumHands, task);
+  } else {
+    r.gaze_error_rad = 0.0;
+  }
 }
 
 void Controller::FillAvoidRows() {
@@ -338,7 +349,8 @@ int Controller::AvoidRowOf(const SegmentDistance& pair) const {
   return -1;
 }
 
-void Controller::WholeBodyMotion() {
+template <int Rows>
+void Controller::WholeBodyMotion(TaskSpace<Rows>& task) {
   JointCentreGradient(q_, q_centre_, controlled_, config_.alpha_jc, xi_);
   // xi_ca for the closest pair (paper) or every pair closer than d_safe (multi-pair); a yellow
   // pair's J_y is the row FillAvoidRows built.
@@ -360,11 +372,12 @@ void Controller::WholeBodyMotion() {
   } else {
     for (const SegmentDistance& pair : report_.near()) add_collision_gradient(pair);
   }
-  WholeBodyVelocity(task_, mobility_, config_.damping_epsilon, config_.max_damping, xi_, qdot_wbm_);
-  result_.damped_directions = task_.inverse.num_damped();
+  WholeBodyVelocity(task, mobility_, config_.damping_epsilon, config_.max_damping, xi_, qdot_wbm_);
+  result_.damped_directions = task.inverse.num_damped();
 }
 
-void Controller::CollisionAvoidance() {
+template <int Rows>
+void Controller::CollisionAvoidance(const TaskSpace<Rows>& task) {
   // Rows: the closest pair (paper) or every yellow pair weighted by its own f(d_i), so that a
   // pair entering at d_a (f = 0) fades in instead of switching the projector (multi-pair).
   const bool paper = config_.mode == AvoidanceMode::kPaper;
@@ -384,7 +397,7 @@ void Controller::CollisionAvoidance() {
     const double rest = contacts_.RestDistance(yellow_[static_cast<size_t>(i)], config_.d_a);
     avoid_force_[i] = VirtualForce(d, rest, config_.k) + std::max(0.0, -avoid_drift_[i]);
   }
-  TargetGradient(task_, config_.alpha_t, mobility_, xi_t_);
+  TargetGradient(task, config_.alpha_t, mobility_, xi_t_);
   AvoidanceVelocity(J_avoid_, J_force_, rows, avoid_weight_, avoid_force_, avoidance_, mobility_, xi_t_,
                     config_.avoidance_damping, avoidance_buffers_, qdot_ca_);
 }

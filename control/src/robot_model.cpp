@@ -73,6 +73,16 @@ Eigen::Matrix3d RotationFromRpy(const Vector3d& rpy) {
 
 }  // namespace
 
+const char* JointRoleName(JointRole role) {
+  switch (role) {
+    case JointRole::kBase: return "base";
+    case JointRole::kBody: return "body";
+    case JointRole::kGaze: return "gaze";
+    case JointRole::kLimb: return "limb";
+  }
+  return "limb";
+}
+
 Isometry3d JointTransform(const Joint& joint, double q) {
   Isometry3d X_PJ = joint.X_PJ0;
   if (joint.type == JointType::kRevolute) {
@@ -135,6 +145,7 @@ RobotModel::RobotModel(const RobotDescription& d) : name_(d.name), parameters_(d
     joint.velocity = jd.velocity;
     joint.rest = jd.rest;
     joint.group = jd.group;
+    joint.role = jd.role;
     joint.avoidance = jd.avoidance;
   }
 
@@ -267,6 +278,64 @@ RobotModel::RobotModel(const RobotDescription& d) : name_(d.name), parameters_(d
     }
   }
 
+  // Roles: the end-effectors and their limbs, the camera, the torso.
+  std::vector<std::string> ee_names;
+  for (size_t e = 0; e < d.end_effectors.size(); ++e) {
+    const EndEffectorDescription& ed = d.end_effectors[e];
+    const std::string path = Index("end_effectors", e);
+    if (ed.name.empty()) Fail(path + ".name", "must not be empty");
+    for (size_t k = 0; k < e; ++k) {
+      if (d.end_effectors[k].name == ed.name) Fail(path + ".name", Quote(ed.name) + " is a duplicate of " + Index("end_effectors", k) + ".name");
+    }
+    EndEffector ee;
+    ee.name = ed.name;
+    ee.tip_point = FindByName(d.points, ed.tip);
+    if (ee.tip_point < 0) Fail(path + ".tip", Quote(ed.tip) + " is not a point");
+    ee.link = points_[static_cast<size_t>(ee.tip_point)].link;
+    if (ee.link == kWorld) Fail(path + ".tip", Quote(ed.tip) + " is fixed in the world, not on a limb");
+    if (ed.limb.empty()) {
+      // Up the tip's chain to the last avoidance joint: a wrist of any number of joints keeps
+      // the forearm in the limb.
+      for (int link = ee.link; link != kWorld; link = joints_[static_cast<size_t>(link)].parent) {
+        ee.limb_links.push_back(link);
+        for (size_t s = 0; s < segments_.size(); ++s) {
+          if (segments_[s].link == link) ee.limb_segments.push_back(static_cast<int>(s));
+        }
+        if (joints_[static_cast<size_t>(link)].avoidance) break;
+      }
+    } else {
+      for (size_t k = 0; k < ed.limb.size(); ++k) {
+        const int s = FindByName(d.segments, ed.limb[k]);
+        if (s < 0) Fail(Index(path + ".limb", k), Quote(ed.limb[k]) + " is not a segment");
+        ee.limb_segments.push_back(s);
+        const int link = segments_[static_cast<size_t>(s)].link;
+        if (std::find(ee.limb_links.begin(), ee.limb_links.end(), link) == ee.limb_links.end()) ee.limb_links.push_back(link);
+      }
+    }
+    end_effectors_.push_back(std::move(ee));
+  }
+  if (!d.camera.point.empty()) {
+    camera_.point = FindByName(d.points, d.camera.point);
+    if (camera_.point < 0) Fail("camera.point", Quote(d.camera.point) + " is not a point");
+  }
+  CheckFinite("camera.optical_axis", d.camera.optical_axis_L);
+  if (d.camera.optical_axis_L.norm() < 1e-9) Fail("camera.optical_axis", "has zero length");
+  camera_.optical_axis_L = d.camera.optical_axis_L.normalized();
+  if (d.torso.segments.empty()) {
+    for (size_t s = 0; s < segments_.size(); ++s) {
+      if (segments_[s].link == upper_body_link_) torso_segments_.push_back(static_cast<int>(s));
+    }
+  } else {
+    for (size_t k = 0; k < d.torso.segments.size(); ++k) {
+      const int s = FindByName(d.segments, d.torso.segments[k]);
+      if (s < 0) Fail(Index("torso.segments", k), Quote(d.torso.segments[k]) + " is not a segment");
+      torso_segments_.push_back(s);
+    }
+  }
+  CheckFinite("torso.forward", d.torso.forward_U);
+  if (d.torso.forward_U.norm() < 1e-9) Fail("torso.forward", "has zero length");
+  torso_forward_U_ = d.torso.forward_U.normalized();
+
   CheckFinite("parameters.d_a", parameters_.d_a);
   CheckFinite("parameters.d_b", parameters_.d_b);
   if (parameters_.d_b < 0.0) Fail("parameters.d_b", Num(parameters_.d_b) + " is negative");
@@ -279,6 +348,7 @@ RobotModel::RobotModel(const RobotDescription& d) : name_(d.name), parameters_(d
   for (size_t i = 0; i < n; ++i) {
     const Joint& joint = joints_[i];
     if (joint.avoidance) avoidance_joints_.push_back(static_cast<int>(i));
+    role_joints_[static_cast<size_t>(joint.role)].push_back(static_cast<int>(i));
     if (joint.group.empty()) continue;
     auto it = std::find_if(groups_.begin(), groups_.end(), [&](const auto& g) { return g.first == joint.group; });
     if (it == groups_.end()) {

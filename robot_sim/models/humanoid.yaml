@@ -244,3 +244,15 @@ collision_pairs:
     - [l_hand, chest]
     - [l_hand, body]
     - [l_hand, l_thigh]
+
+# What the controller reads instead of names. Each joint's role comes from its group here
+# (heel: base, moved by walking only; torso: body, the virtual link; head: gaze; the rest: limb).
+# The hands, in the controller's order (right, then left): each limb is derived from its tip's
+# chain (the hand and the forearm, up to the elbow, the last avoidance joint).
+end_effectors:
+  - {name: right, tip: r_hand_tip}
+  - {name: left, tip: l_hand_tip}
+# The stereo midpoint and its optical axis in the head_tilt link (x forward).
+camera: {point: camera, optical_axis: [1, 0, 0]}
+# Contact goals rest on the segments of the upper-body link; U's x is forward.
+torso: {forward: [1, 0, 0]}

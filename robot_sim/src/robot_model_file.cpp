@@ -14,6 +14,7 @@ namespace pointguard::robot_sim {
 namespace {
 
 using control::JointDescription;
+using control::JointRole;
 using control::JointType;
 using control::PairSelection;
 using control::PointDescription;
@@ -30,7 +31,7 @@ class Reader {
   RobotDescription Read(const YAML::Node& root) {
     RobotDescription d;
     ExpectMap(root, "", {"name", "base", "upper_body", "parameters", "joints", "segments", "points",
-                         "collision_pairs"});
+                         "collision_pairs", "end_effectors", "camera", "torso"});
     d.name = String(Required(root, "", "name"), "name");
     d.base = String(Required(root, "", "base"), "base");
     d.upper_body = String(Required(root, "", "upper_body"), "upper_body");
@@ -46,6 +47,25 @@ class Reader {
       for (size_t i = 0; i < points.size(); ++i) d.points.push_back(ReadPoint(points[i], Index("points", i)));
     }
     if (const YAML::Node pairs = root["collision_pairs"]) ReadPairs(pairs, d);
+    if (const YAML::Node ees = root["end_effectors"]) {
+      Sequence(ees, "end_effectors");
+      for (size_t i = 0; i < ees.size(); ++i) d.end_effectors.push_back(ReadEndEffector(ees[i], Index("end_effectors", i)));
+    }
+    if (const YAML::Node camera = root["camera"]) {
+      ExpectMap(camera, "camera", {"point", "optical_axis"});
+      d.camera.point = String(Required(camera, "camera", "point"), "camera.point");
+      if (const YAML::Node axis = camera["optical_axis"]) d.camera.optical_axis_L = Vector(axis, "camera.optical_axis");
+    }
+    if (const YAML::Node torso = root["torso"]) {
+      ExpectMap(torso, "torso", {"segments", "forward"});
+      if (const YAML::Node torso_segments = torso["segments"]) {
+        Sequence(torso_segments, "torso.segments");
+        for (size_t k = 0; k < torso_segments.size(); ++k) {
+          d.torso.segments.push_back(String(torso_segments[k], Index("torso.segments", k)));
+        }
+      }
+      if (const YAML::Node forward = torso["forward"]) d.torso.forward_U = Vector(forward, "torso.forward");
+    }
     return d;
   }
 
@@ -162,7 +182,7 @@ class Reader {
 
   JointDescription ReadJoint(const YAML::Node& node, const std::string& path) {
     ExpectMap(node, path, {"name", "parent", "type", "axis", "origin", "limits", "rest", "centre", "group",
-                           "avoidance"});
+                           "role", "avoidance"});
     JointDescription j;
     j.name = String(Required(node, path, "name"), path + ".name");
     j.parent = String(Required(node, path, "parent"), path + ".parent");
@@ -189,6 +209,23 @@ class Reader {
     if (const YAML::Node rest = node["rest"]) j.rest = Number(rest, path + ".rest");
     if (const YAML::Node centre = node["centre"]) j.centre = Number(centre, path + ".centre");
     if (const YAML::Node group = node["group"]) j.group = String(group, path + ".group");
+    // The role: given, or said by the native file's groups (heel, torso, head; the rest are limbs).
+    j.role = j.group == "heel" ? JointRole::kBase : j.group == "torso" ? JointRole::kBody
+             : j.group == "head" ? JointRole::kGaze : JointRole::kLimb;
+    if (const YAML::Node role = node["role"]) {
+      const std::string name = String(role, path + ".role");
+      if (name == "base") {
+        j.role = JointRole::kBase;
+      } else if (name == "body") {
+        j.role = JointRole::kBody;
+      } else if (name == "gaze") {
+        j.role = JointRole::kGaze;
+      } else if (name == "limb") {
+        j.role = JointRole::kLimb;
+      } else {
+        Fail(role, path + ".role", "'" + name + "' is not base, body, gaze or limb");
+      }
+    }
     if (const YAML::Node avoidance = node["avoidance"]) j.avoidance = Bool(avoidance, path + ".avoidance");
     return j;
   }
@@ -222,6 +259,18 @@ class Reader {
       s.primitives.push_back(primitive);
     }
     return s;
+  }
+
+  control::EndEffectorDescription ReadEndEffector(const YAML::Node& node, const std::string& path) {
+    ExpectMap(node, path, {"name", "tip", "limb"});
+    control::EndEffectorDescription e;
+    e.name = String(Required(node, path, "name"), path + ".name");
+    e.tip = String(Required(node, path, "tip"), path + ".tip");
+    if (const YAML::Node limb = node["limb"]) {
+      Sequence(limb, path + ".limb");
+      for (size_t k = 0; k < limb.size(); ++k) e.limb.push_back(String(limb[k], Index(path + ".limb", k)));
+    }
+    return e;
   }
 
   PointDescription ReadPoint(const YAML::Node& node, const std::string& path) {

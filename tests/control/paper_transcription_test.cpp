@@ -90,13 +90,13 @@ VectorXd PaperStep(const RobotModel& model, const ControllerConfig& c, const Vec
   VectorXd controlled = VectorXd::Zero(n), avoidance = VectorXd::Zero(n), w_inv = VectorXd::Zero(n);
   for (int j = 0; j < n; ++j) {
     const Joint& joint = model.joint(j);
-    if (joint.group == "heel") continue;
+    if (joint.role == JointRole::kBase) continue;
     controlled[j] = 1.0;
     avoidance[j] = joint.avoidance ? 1.0 : 0.0;
     double base = c.arm_mobility;
-    if (joint.group == "torso") {
+    if (joint.role == JointRole::kBody) {
       base = joint.type == JointType::kPrismatic ? c.torso_translation_mobility : c.torso_rotation_mobility;
-    } else if (joint.group == "head") {
+    } else if (joint.role == JointRole::kGaze) {
       base = c.head_mobility;
     }
     const double l = joint.lower, u = joint.upper;
@@ -193,7 +193,7 @@ TEST(PaperTranscription, PaperModeStepEqualsTheEquationsWrittenOut) {
     const VectorXd q_random = testing::RandomConfiguration(model, rng);
     const double blend = std::uniform_real_distribution<double>(0.0, 0.8)(rng);
     for (int j = 0; j < model.num_joints(); ++j) {
-      if (model.joint(j).group != "heel") q[j] += blend * (q_random[j] - q[j]);
+      if (model.joint(j).role != JointRole::kBase) q[j] += blend * (q_random[j] - q[j]);
     }
     KinematicsWorkspace ws(model);
     ForwardKinematics(model, q, ws);

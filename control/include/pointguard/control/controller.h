@@ -17,7 +17,9 @@
 //   controller.SetTarget(Hand::kRight, p_WT);
 //   const StepResult& result = controller.Step(q);   // q += result.qdot * dt
 //
-// The heel DOFs (group "heel") are never moved: walking sets them (paper Sec. IV-B 4).
+// The robot's roles come from the model (robot_model.h): the base joints are never moved
+// (walking sets them, paper Sec. IV-B 4), the two end-effectors are the hands, and without gaze
+// joints or a camera the gaze task is off.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -98,8 +100,8 @@ struct StepResult {
 
 class Controller {
  public:
-  // Throws ModelError for a model the controller cannot drive (too many joints, missing
-  // points or groups) and std::invalid_argument for a bad config.
+  // Throws ModelError for a model the controller cannot drive (too many joints, not two
+  // end-effectors, no avoidance joint) and std::invalid_argument for a bad config.
   Controller(const RobotModel& model, const ControllerConfig& config);
 
   const RobotModel& model() const { return model_; }
@@ -118,7 +120,7 @@ class Controller {
   // Occlusion avoidance: a capsule from the camera to each goal (paper experiment 8).
   void SetGazeCapsulesEnabled(bool enabled) { virtual_.SetGazeCapsulesEnabled(enabled); }
   bool gaze_capsules_enabled() const { return virtual_.gaze_capsules_enabled(); }
-  // Where the capsules start: the head's camera point (config.camera) by default; cameras
+  // Where the capsules start: the model's camera point by default; cameras
   // fixed in B instead (a dataset's T_BS, a rig beside the robot) see from p_B, which moves
   // with B. Returns false (and changes nothing) for a non-finite point.
   bool SetGazeCapsuleOriginInB(const Eigen::Vector3d& p_B) { return virtual_.SetGazeOriginInB(p_B); }
@@ -145,16 +147,22 @@ class Controller {
 
  private:
   static constexpr int kTaskRows = 8;  // right hand (3), left hand (3), gaze (2)
+  static constexpr int kHandRows = 6;  // without a gaze task
   static size_t Index(Hand hand) { return HandIndex(hand); }
 
   void UpdateTargets();
   void UpdateGazeCapsules();
   void UpdateContactGoals();
   void SelectPairs();
-  void BuildTasks();
+  template <int Rows>
+  void StepTasks(TaskSpace<Rows>& task);
+  template <int Rows>
+  void BuildTasks(TaskSpace<Rows>& task);
   void FillAvoidRows();
-  void WholeBodyMotion();
-  void CollisionAvoidance();
+  template <int Rows>
+  void WholeBodyMotion(TaskSpace<Rows>& task);
+  template <int Rows>
+  void CollisionAvoidance(const TaskSpace<Rows>& task);
   void Filter();
   void ScaleToVelocityLimits(JointVector& qdot) const;
   // The yellow row of `pair` in J_avoid_, or -1.
@@ -165,7 +173,9 @@ class Controller {
   ControllerConfig config_;
   int n_ = 0;
   std::array<int, kNumHands> tip_point_{};
-  int camera_point_ = -1;
+  int camera_point_ = -1;  // -1 without a camera
+  bool gaze_task_ = false;  // the model has a camera and gaze joints
+  Eigen::Vector3d optical_axis_L_ = Eigen::Vector3d::UnitX();
   Eigen::Vector3d gaze_b1_L_, gaze_b2_L_;  // unit, perpendicular to the optical axis
 
   KinematicsWorkspace kinematics_;
@@ -185,16 +195,17 @@ class Controller {
   bool has_gaze_point_ = false;
 
   // Per-joint constants.
-  JointVector controlled_;      // 1 for joints the controller moves, 0 for the heel
+  JointVector controlled_;      // 1 for joints the controller moves, 0 for the base
   JointVector avoidance_;       // 1 for the joints collision avoidance may use
-  JointVector base_mobility_;   // W^-1 by joint group (0 on the heel)
+  JointVector base_mobility_;   // W^-1 by joint role (0 on the base)
   JointVector mobility_;        // this tick's W^-1: base_mobility_ scaled down near the limits
   JointVector avoid_mobility_;  // mobility_ restricted to the avoidance joints
   JointVector q_centre_;
 
   // Step buffers.
   JointVector q_;
-  TaskSpace<kTaskRows> task_;
+  TaskSpace<kTaskRows> task_;       // with the gaze task
+  TaskSpace<kHandRows> hand_task_;  // without it
   PointJacobianBuffer J_point_;
   PointJacobianBuffer J_omega_;
   AvoidanceBuffers avoidance_buffers_;

@@ -19,8 +19,27 @@ const char* AvoidanceModeName(AvoidanceMode mode);
 // "paper" or "multi-pair"; returns false for anything else.
 bool ParseAvoidanceMode(std::string_view text, AvoidanceMode& mode);
 
-// Every parameter of the controller. Units in the comments; README "controller" says why
-// each default has its value.
+// How Validate checks a field on its own (relations between fields are in the rule's name).
+enum class FieldRule {
+  kNone,
+  kPositive,     // "must be positive"
+  kNonNegative,  // "must not be negative"
+  kPeriod,       // dt in [1e-4, 0.05] s: 10 kHz to 20 Hz
+  kYellowZone,   // d_a above d_b and at most 0.5 m
+  kAtLeastDa,    // d_safe >= d_a
+  kBelowDb,      // damper_stop in [0, d_b)
+  kFraction,     // in (0, 1]
+};
+
+// What the field visitor passes with each field.
+struct FieldSpec {
+  const char* unit;  // SI unit, "" for a ratio or a switch
+  FieldRule rule = FieldRule::kNone;
+};
+
+// Every parameter of the controller, declared once: VisitFields below lists each with its unit
+// and rule, and Set, Validate, FromModel and the JSON of a run derive from that list.
+// docs/controller.md says why each default has its value.
 struct ControllerConfig {
   double dt = 0.005;  // s, the control period (paper: 5 ms)
   // Blending and virtual force (paper Sec. IV-A), from the model file's parameters.
@@ -40,14 +59,14 @@ struct ControllerConfig {
   double alpha_jc = 0.3;             // 1/s, joint-centre step width (Eq. 12)
   double alpha_ca = 3.0;             // 1/s, collision-gradient step width (Eq. 13)
   double d_safe = 0.10;              // m, xi_ca acts on pairs closer than this (Eq. 13)
-  double torso_translation_mobility = 0.05;  // W^-1 of the prismatic virtual-link joints
-  double torso_rotation_mobility = 0.3;      // W^-1 of the revolute virtual-link joints
-  double head_mobility = 1.0;        // W^-1 of the head joints
-  double arm_mobility = 1.0;         // W^-1 of the arm joints
+  double torso_translation_mobility = 0.05;  // W^-1 of the prismatic body joints
+  double torso_rotation_mobility = 0.3;      // W^-1 of the revolute body joints
+  double head_mobility = 1.0;        // W^-1 of the gaze joints
+  double arm_mobility = 1.0;         // W^-1 of the limb joints
   double gaze_task_weight = 0.2;     // W_t of the gaze rows in xi_t (Eq. 5)
 
   // Collision avoidance (Eq. 2-7).
-  double alpha_t = 12.0;             // 1/(m s) ... step width of the target potential (Eq. 7)
+  double alpha_t = 12.0;             // 1/s per unit task error, step width of the target potential (Eq. 7)
   double avoidance_damping = 0.02;   // m/rad, mu of J_y# = J_y^T / (J_y J_y^T + mu^2 / w)
 
   // Safety filter (the project's addition; safety_filter.h).
@@ -56,9 +75,7 @@ struct ControllerConfig {
   double damper_stop = 0.004;        // m, d_s: the distance the damper never lets a pair cross
   double joint_limit_rate = 0.5;     // fraction of the distance to a limit allowed per tick
 
-  // Contact goals (the project's addition; README "controller"): a goal closer than d_a to the
-  // torso, or inside it, is reached with the hand's surface instead of its tip, and the hand's
-  // and forearm's pairs with the torso are held at the goal's clearance instead of d_a.
+  // Contact goals (the project's addition; contact_goals.h).
   bool contact_goals = true;
 
   // Virtual segments (paper experiments 7 and 8).
@@ -67,7 +84,8 @@ struct ControllerConfig {
   double grasp_radius = 0.15;        // m, hand-target distance below which its capsule is off
   double max_target_range = 3.0;     // m from B's origin; farther targets are clamped
 
-  // Named model points.
+  // The model's hand tips and camera as FromModel found them, for callers that look the points
+  // up; the controller itself reads the model's end-effectors and camera.
   std::string right_tip = "r_hand_tip";
   std::string left_tip = "l_hand_tip";
   std::string camera = "camera";
@@ -76,10 +94,47 @@ struct ControllerConfig {
   // d_a, d_b and k from the model's parameters and any named gain of `parameters.gains`
   // (names as the fields above). Throws ModelError for an unknown gain name.
   static ControllerConfig FromModel(const RobotModel& model);
-  // Sets a field by name; false when the name is unknown.
+  // Sets a number or switch (0 is off) by name; false when the name is unknown.
   bool Set(std::string_view name, double value);
   // Throws std::invalid_argument naming the field and value of an inconsistent config.
   void Validate() const;
+
+  // Calls v(name, member, spec) for every field of a (const) config, in one fixed order: the
+  // numbers, then the switches, then the mode.
+  template <typename Config, typename Visitor>
+  static void VisitFields(Config& c, Visitor&& v) {
+    v("dt", c.dt, FieldSpec{"s", FieldRule::kPeriod});
+    v("d_a", c.d_a, FieldSpec{"m", FieldRule::kYellowZone});
+    v("d_b", c.d_b, FieldSpec{"m", FieldRule::kPositive});
+    v("k", c.k, FieldSpec{"1/s", FieldRule::kPositive});
+    v("task_gain", c.task_gain, FieldSpec{"1/s", FieldRule::kPositive});
+    v("gaze_gain", c.gaze_gain, FieldSpec{"1/s", FieldRule::kNonNegative});
+    v("max_task_speed", c.max_task_speed, FieldSpec{"m/s", FieldRule::kPositive});
+    v("trajectory_speed", c.trajectory_speed, FieldSpec{"m/s", FieldRule::kPositive});
+    v("trajectory_acceleration", c.trajectory_acceleration, FieldSpec{"m/s^2", FieldRule::kPositive});
+    v("damping_epsilon", c.damping_epsilon, FieldSpec{"m", FieldRule::kPositive});
+    v("max_damping", c.max_damping, FieldSpec{"m", FieldRule::kPositive});
+    v("alpha_jc", c.alpha_jc, FieldSpec{"1/s", FieldRule::kNonNegative});
+    v("alpha_ca", c.alpha_ca, FieldSpec{"1/s", FieldRule::kNonNegative});
+    v("d_safe", c.d_safe, FieldSpec{"m", FieldRule::kAtLeastDa});
+    v("torso_translation_mobility", c.torso_translation_mobility, FieldSpec{"", FieldRule::kNonNegative});
+    v("torso_rotation_mobility", c.torso_rotation_mobility, FieldSpec{"", FieldRule::kNonNegative});
+    v("head_mobility", c.head_mobility, FieldSpec{"", FieldRule::kNonNegative});
+    v("arm_mobility", c.arm_mobility, FieldSpec{"", FieldRule::kPositive});
+    v("gaze_task_weight", c.gaze_task_weight, FieldSpec{"", FieldRule::kNonNegative});
+    v("alpha_t", c.alpha_t, FieldSpec{"1/s", FieldRule::kNonNegative});
+    v("avoidance_damping", c.avoidance_damping, FieldSpec{"m", FieldRule::kPositive});
+    v("damper_speed", c.damper_speed, FieldSpec{"m/s", FieldRule::kPositive});
+    v("damper_stop", c.damper_stop, FieldSpec{"m", FieldRule::kBelowDb});
+    v("joint_limit_rate", c.joint_limit_rate, FieldSpec{"", FieldRule::kFraction});
+    v("gaze_margin", c.gaze_margin, FieldSpec{"m", FieldRule::kNonNegative});
+    v("gaze_radius", c.gaze_radius, FieldSpec{"m", FieldRule::kPositive});
+    v("grasp_radius", c.grasp_radius, FieldSpec{"m", FieldRule::kNonNegative});
+    v("max_target_range", c.max_target_range, FieldSpec{"m", FieldRule::kPositive});
+    v("safety_filter", c.safety_filter, FieldSpec{""});
+    v("contact_goals", c.contact_goals, FieldSpec{""});
+    v("mode", c.mode, FieldSpec{""});
+  }
 };
 
 }  // namespace pointguard::control

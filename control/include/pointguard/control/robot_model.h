@@ -1,7 +1,8 @@
 #pragma once
 // The robot model: joints (a kinematic tree rooted in the world frame W), collision segments
-// made of spheres and capsules, named body-fixed points, collision pairs and the default
-// control parameters.
+// made of spheres and capsules, named body-fixed points, collision pairs, the default control
+// parameters, and the roles the controller reads instead of one robot's names: each joint's
+// role, the end-effectors with their limbs, the camera and the torso.
 //
 // RobotDescription is plain data that a loader (robot_sim/robot_model_file.h) or a test fills.
 // RobotModel is the immutable, validated form the hot code reads. Every link is the frame of
@@ -10,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <map>
 #include <optional>
 #include <span>
@@ -35,6 +37,15 @@ class ModelError : public std::runtime_error {
 
 enum class JointType { kRevolute, kPrismatic };
 
+// What a joint is for, which decides whether and how much the controller moves it.
+enum class JointRole {
+  kBase,  // the base on the floor (walking sets it): never commanded
+  kBody,  // the upper body on the base (the paper's 6-DOF virtual link)
+  kGaze,  // turns the camera; without any, the gaze task is off
+  kLimb,  // the arms
+};
+const char* JointRoleName(JointRole role);
+
 struct JointDescription {
   std::string name;
   std::string parent;  // name of the parent joint's link; "" is the world W
@@ -47,7 +58,8 @@ struct JointDescription {
   double velocity = 0.0;  // rad/s or m/s, the speed limit, > 0
   double rest = 0.0;      // rad or m, the initial configuration
   std::optional<double> centre;  // rad or m, the joint-limit cost centre; mid-range if absent
-  std::string group;      // e.g. "heel", "torso", "head", "right_arm", "left_arm"
+  std::string group;      // a free label, e.g. "right_arm"
+  JointRole role = JointRole::kLimb;
   bool avoidance = false; // collision avoidance may move this joint
 };
 
@@ -69,6 +81,28 @@ enum class PairSelection {
   kAllNonAdjacent,  // every pair that can move relatively and does not touch at rest
 };
 
+// A hand the controller points with.
+struct EndEffectorDescription {
+  std::string name;  // e.g. "right"
+  std::string tip;   // the task point (a point name)
+  // The segments that carry the hand (hand first): their pairs are the ones a held object and
+  // a contact goal leave out or rest. Empty: the segments on the tip's chain from its link up
+  // to the link of the last avoidance joint (the hand and forearm of the paper).
+  std::vector<std::string> limb;
+};
+
+// The camera the gaze task turns and the gaze capsules start from.
+struct CameraDescription {
+  std::string point;  // a point name; "" for none
+  Eigen::Vector3d optical_axis_L = Eigen::Vector3d::UnitX();  // in the point's link frame
+};
+
+// The torso that contact goals rest on.
+struct TorsoDescription {
+  std::vector<std::string> segments;  // empty: every segment on the upper-body link
+  Eigen::Vector3d forward_U = Eigen::Vector3d::UnitX();  // forward axis in the upper-body link
+};
+
 struct ControlParameters {
   double d_a = 0.04;  // m, yellow zone starts (blending begins), paper Eq. 14
   double d_b = 0.01;  // m, orange zone starts (collision avoidance only)
@@ -86,6 +120,9 @@ struct RobotDescription {
   std::vector<std::pair<std::string, std::string>> pairs;
   PairSelection pair_selection = PairSelection::kListed;
   ControlParameters parameters;
+  std::vector<EndEffectorDescription> end_effectors;
+  CameraDescription camera;
+  TorsoDescription torso;
 };
 
 struct Joint {
@@ -96,6 +133,7 @@ struct Joint {
   Eigen::Isometry3d X_PJ0 = Eigen::Isometry3d::Identity();  // joint frame in parent at q = 0
   double lower = 0.0, upper = 0.0, velocity = 0.0, rest = 0.0, centre = 0.0;
   std::string group;
+  JointRole role = JointRole::kLimb;
   bool avoidance = false;
 };
 
@@ -117,6 +155,19 @@ struct SegmentPair {
   int b = -1;
 };
 
+struct EndEffector {
+  std::string name;
+  int tip_point = -1;  // index into points()
+  int link = kWorld;   // the tip's link
+  std::vector<int> limb_segments;  // hand first (may be empty)
+  std::vector<int> limb_links;     // the links of the tip's chain the limb covers, tip first
+};
+
+struct Camera {
+  int point = -1;  // index into points(); -1 without a camera
+  Eigen::Vector3d optical_axis_L = Eigen::Vector3d::UnitX();  // unit
+};
+
 class RobotModel {
  public:
   // Validates the description; throws ModelError naming the field path and value.
@@ -133,6 +184,13 @@ class RobotModel {
 
   int base_link() const { return base_link_; }              // the heel frame B
   int upper_body_link() const { return upper_body_link_; }  // end of the virtual link
+
+  std::span<const EndEffector> end_effectors() const { return end_effectors_; }
+  const Camera& camera() const { return camera_; }
+  // Joints of a role (ascending); empty when none has it.
+  std::span<const int> RoleJoints(JointRole role) const { return role_joints_[static_cast<size_t>(role)]; }
+  std::span<const int> torso_segments() const { return torso_segments_; }
+  const Eigen::Vector3d& torso_forward_U() const { return torso_forward_U_; }  // unit
 
   // Index lookups return -1 when the name is unknown.
   int FindJoint(std::string_view name) const;
@@ -174,6 +232,11 @@ class RobotModel {
   ControlParameters parameters_;
   int base_link_ = kWorld;
   int upper_body_link_ = kWorld;
+  std::vector<EndEffector> end_effectors_;
+  Camera camera_;
+  std::array<std::vector<int>, 4> role_joints_;
+  std::vector<int> torso_segments_;
+  Eigen::Vector3d torso_forward_U_ = Eigen::Vector3d::UnitX();
   std::vector<std::pair<std::string, std::vector<int>>> groups_;
   std::vector<int> avoidance_joints_;
   std::vector<int> all_joints_;

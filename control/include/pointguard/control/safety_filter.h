@@ -1,5 +1,5 @@
 #pragma once
-// The safeguard the project adds after the paper's blend (README, "controller"): the smallest
+// The safeguard the project adds after the paper's blend (docs/controller.md): the smallest
 // change of the blended joint velocity that keeps every near pair from closing faster than a
 // velocity damper allows and every joint inside its position and velocity limits.
 //
@@ -17,8 +17,8 @@
 // problem always has a solution in the situations the controller keeps itself in.
 //
 // Solved by dual coordinate ascent (Hildreth's method) with the box handled exactly in the
-// primal, x(lambda) = clamp(x_des + W^-1 G^T lambda, lo, hi): a few microseconds for the
-// handful of rows that are ever active, and no allocation. If it does not converge within the
+// primal, x(lambda) = clamp(x_des + W^-1 G^T lambda, lo, hi): cheap for the handful of rows
+// that are ever active, and no allocation. If it does not converge within the
 // iteration budget, x is scaled towards 0 until every row holds (exact while all h_i <= 0).
 
 #include <Eigen/Core>
