@@ -476,8 +476,8 @@ class Importer {
     return used;
   }
 
-  // The one place the robot file's roles become today's model schema: the group strings,
-  // the point names and B's heel joints the controller reads.
+  // The one place the robot file's roles become the model's: joint roles, end-effectors, the
+  // camera and the torso, and B's heel joints.
   control::RobotDescription Describe() {
     control::RobotDescription d;
     d.name = file_.name.empty() ? urdf_->getName() : file_.name;
@@ -496,6 +496,7 @@ class Importer {
       j.velocity = velocity;
       j.centre = 0.0;
       j.group = "heel";
+      j.role = control::JointRole::kBase;
       d.joints.push_back(j);
     };
     heel(kHeelJoints[0], "", JointType::kPrismatic, Vector3d::UnitX(), caps.heel_translation);
@@ -514,6 +515,7 @@ class Importer {
       std::tie(j.lower, j.upper) = Limits(joint);
       if (joint.type == urdf::Joint::CONTINUOUS) report_.continuous_joints.push_back(joint.name);
       j.group = Group(joint.name);
+      j.role = j.group == "head" ? control::JointRole::kGaze : j.group == "torso" ? control::JointRole::kBody : control::JointRole::kLimb;
       j.velocity = VelocityLimit(joint, j.group);
       j.rest = Rest(joint);
       j.centre = j.rest;  // the robot's own rest posture is its comfortable one
@@ -529,6 +531,18 @@ class Importer {
     point("l_hand_tip", file_.left.link, file_.left.tip_xyz);
     point("camera", file_.camera.link, file_.camera.xyz);
     report_.optical_axis_L = frames_.at(file_.camera.link).X_CL.linear() * RotationFromRpy(file_.camera.rpy) * Vector3d::UnitZ();
+    d.end_effectors = {{"right", "r_hand_tip", {}}, {"left", "l_hand_tip", {}}};
+    d.camera = {"camera", report_.optical_axis_L};
+    // Contact goals rest on the torso links' segments; a URDF link's x is forward (REP 103).
+    for (const std::string& link : file_.torso_links) {
+      const std::string& control_link = frames_.at(link).control_link;
+      for (const control::SegmentDescription& s : segments_) {
+        if (s.parent == control_link && std::find(d.torso.segments.begin(), d.torso.segments.end(), s.name) == d.torso.segments.end()) {
+          d.torso.segments.push_back(s.name);
+        }
+      }
+    }
+    d.torso.forward_U = frames_.at(file_.torso_links[0]).X_CL.linear() * Vector3d::UnitX();
     d.pair_selection = control::PairSelection::kListed;
     for (const auto& [key, value] : file_.parameters) {
       if (key == "d_a") d.parameters.d_a = value;
