@@ -16,6 +16,16 @@ using Eigen::Vector3d;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// The virtual segments (a held object and a gaze capsule per hand) each pair with at most every
+// segment of the robot, so the world and its report are sized from the model, once.
+constexpr int kVirtualSegments = 2 * kNumHands;
+int VirtualPairCapacity(const RobotModel& model) {
+  return kVirtualSegments * static_cast<int>(model.segments().size());
+}
+int PairCapacity(const RobotModel& model) {
+  return static_cast<int>(model.collision_pairs().size()) + VirtualPairCapacity(model);
+}
+
 // An orthonormal pair perpendicular to the unit vector a.
 std::pair<Vector3d, Vector3d> Perpendiculars(const Vector3d& a) {
   const Vector3d helper = std::abs(a.z()) < 0.9 ? Vector3d::UnitZ() : Vector3d::UnitX();
@@ -58,8 +68,8 @@ Controller::Controller(const RobotModel& model, const ControllerConfig& config)
       config_(config),
       n_(model.num_joints()),
       kinematics_(model),
-      world_(model),
-      report_(64),
+      world_(model, kVirtualSegments, kVirtualSegments, VirtualPairCapacity(model)),
+      report_(PairCapacity(model)),
       contacts_(world_, {}, {}),
       virtual_(),
       trajectory_{TargetTrajectory(config.trajectory_speed, config.trajectory_acceleration),

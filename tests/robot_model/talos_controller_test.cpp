@@ -1,10 +1,10 @@
-// Today's controller (group strings, named points) on the imported TALOS: it constructs, and
-// 2 s of reaching for two targets in front of the chest stay finite and inside every limit.
+// The controller on the imported TALOS: it constructs (its collision world sized from the
+// model's 33 segments), and 2 s of reaching for two targets in front of the chest stay finite,
+// clear of contact, inside every limit and without a heap allocation.
 #include <gtest/gtest.h>
 
-#include <optional>
-
 #include "pointguard/control/controller.h"
+#include "support/allocation_counter.h"
 #include "talos_fixture.h"
 
 namespace pointguard::robot_model {
@@ -13,17 +13,7 @@ namespace {
 TEST(TalosController, ConstructsAndStepsWithinLimits) {
   const control::RobotModel model(testing::Talos().description);
   control::ControllerConfig config = control::ControllerConfig::FromModel(model);
-  // Today's Controller reserves room for 64 pairs beyond the model's (held objects and gaze
-  // capsules); TALOS's 33 segments need 92. Skipped, with the reason, until the controller
-  // sizes its collision world from the model.
-  std::optional<control::Controller> built;
-  try {
-    built.emplace(model, config);
-  } catch (const std::runtime_error& e) {
-    if (std::string(e.what()).find("extra_pairs") != std::string::npos) GTEST_SKIP() << e.what();
-    throw;
-  }
-  control::Controller& controller = *built;
+  control::Controller controller(model, config);
   Eigen::VectorXd q = model.rest_configuration();
   const control::StepResult& first = controller.Step(q);
   ASSERT_EQ(first.status, control::StepStatus::kOk);
@@ -32,6 +22,8 @@ TEST(TalosController, ConstructsAndStepsWithinLimits) {
   controller.SetTarget(control::Hand::kRight, {0.45, -0.2, 1.2});
   controller.SetTarget(control::Hand::kLeft, {0.45, 0.2, 1.2});
   double min_d = first.d;
+  // The 200 Hz step on TALOS allocates nothing either (its world is sized once, from the model).
+  ::pointguard::testing::AllocationCounter counter;
   for (int tick = 0; tick < 400; ++tick) {
     const control::StepResult& r = controller.Step(q);
     ASSERT_EQ(r.status, control::StepStatus::kOk) << "tick " << tick;
@@ -39,6 +31,7 @@ TEST(TalosController, ConstructsAndStepsWithinLimits) {
     min_d = std::min(min_d, r.d);
     q += config.dt * r.qdot;
   }
+  EXPECT_EQ(counter.Stop(), 0) << "heap allocations in 400 steps";
   for (int j = 0; j < model.num_joints(); ++j) {
     EXPECT_GE(q[j], model.joint(j).lower - 1e-9) << model.joint(j).name;
     EXPECT_LE(q[j], model.joint(j).upper + 1e-9) << model.joint(j).name;
