@@ -146,6 +146,7 @@ class Importer {
     for (const auto& [joint, v] : file_.joint_limits) CheckJoint("joint_limits." + joint, joint);
     for (const auto& [link, v] : file_.link_primitives) CheckLink("primitives." + link, link);
     for (const auto& [joint, v] : file_.rest_joints) CheckJoint("rest." + joint, joint);
+    for (const auto& [joint, v] : file_.rest_overrides) CheckJoint("rest_joints." + joint, joint);
   }
 
   // Limits of a movable URDF joint as the model uses them.
@@ -178,6 +179,7 @@ class Importer {
       }
     }
     for (const auto& [joint, value] : file_.rest_joints) rest_[joint] = value;
+    for (const auto& [joint, value] : file_.rest_overrides) rest_[joint] = value;
     // Clamped into the limits, so that a rest posture from another source never breaks them.
     for (auto& [name, value] : rest_) {
       const urdf::Joint* joint = Joint(name);

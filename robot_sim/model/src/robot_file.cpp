@@ -99,7 +99,7 @@ class Reader {
   }
 
   void Read(const YAML::Node& root) {
-    ExpectMap(root, "", {"name", "urdf", "srdf", "package_paths", "rest", "locked_joints", "hands", "camera",
+    ExpectMap(root, "", {"name", "urdf", "srdf", "package_paths", "rest", "rest_joints", "locked_joints", "hands", "camera",
                          "gaze_joints", "torso_links", "parameters", "velocity_limits", "joint_limits",
                          "primitives", "base_height", "collision_samples", "collision_seed"});
     if (const YAML::Node n = root["name"]) out_.name = String(n, "name");
@@ -123,6 +123,14 @@ class Reader {
         }
       } else {
         Fail(n, "rest", "expected an SRDF group_state name or a map {joint: value}, got " + Text(n));
+      }
+    }
+    if (const YAML::Node n = root["rest_joints"]) {
+      Remember(n, "rest_joints");
+      if (!n.IsMap()) Fail(n, "rest_joints", "expected a map {joint: value}, got " + Text(n));
+      for (const auto& entry : n) {
+        const std::string joint = entry.first.Scalar();
+        out_.rest_overrides[joint] = Number(entry.second, "rest_joints." + joint);
       }
     }
     if (const YAML::Node n = root["locked_joints"]) out_.locked_joints = Names(n, "locked_joints");

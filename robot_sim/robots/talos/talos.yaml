@@ -4,6 +4,9 @@ urdf: example-robot-data/robots/talos_data/robots/talos_reduced.urdf
 srdf: example-robot-data/robots/talos_data/srdf/talos.srdf
 package_paths: [.]
 rest: half_sitting       # the SRDF's standing posture; its root_joint z puts B 1.019 m above the floor
+# half_sitting holds the elbows 3.6 mm from the torso's enclosing capsules (inside d_a): the
+# shoulders open 0.4 rad (23 deg) instead of 0.17, so the robot starts in the green zone.
+rest_joints: {arm_left_2_joint: 0.4, arm_right_2_joint: -0.4}
 
 # Walking moves B; the legs (and the grippers: pointing does not grasp) are held at rest.
 locked_joints: [leg_left_1_joint, leg_left_2_joint, leg_left_3_joint, leg_left_4_joint, leg_left_5_joint,

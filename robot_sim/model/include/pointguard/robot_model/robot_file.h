@@ -50,6 +50,9 @@ struct RobotFile {
   // rest: an SRDF group_state name, or a joint map (joints not named are 0); clamped into limits.
   std::optional<std::string> rest_state;
   std::map<std::string, double> rest_joints;
+  // rest_joints: {joint: value} set over `rest` (e.g. elbows out of an SRDF pose that leaves the
+  // fitted capsules inside d_a).
+  std::map<std::string, double> rest_overrides;
 
   std::vector<std::string> locked_joints;
   HandSpec right, left;
