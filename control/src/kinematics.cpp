@@ -25,7 +25,29 @@ Eigen::Matrix3d AxisRotation(const Vector3d& u, double q) {
   return R;
 }
 
+// X_PJ = X_PJ0 * motion(q) as a rotation and a translation: the one joint-motion formula, used
+// by ForwardKinematics (most of a step's kinematics cost) and JointTransform.
+void JointMotion(const Joint& joint, double q, Eigen::Matrix3d& R_PJ, Vector3d& p_PJ) {
+  p_PJ = joint.X_PJ0.translation();
+  if (joint.type == JointType::kRevolute) {
+    R_PJ.noalias() = joint.X_PJ0.linear() * AxisRotation(joint.axis, q);
+  } else {
+    R_PJ = joint.X_PJ0.linear();
+    p_PJ.noalias() += R_PJ * (q * joint.axis);
+  }
+}
+
 }  // namespace
+
+Eigen::Isometry3d JointTransform(const Joint& joint, double q) {
+  Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();
+  Eigen::Matrix3d R_PJ;
+  Vector3d p_PJ;
+  JointMotion(joint, q, R_PJ, p_PJ);
+  X_PJ.linear() = R_PJ;
+  X_PJ.translation() = p_PJ;
+  return X_PJ;
+}
 
 KinematicsWorkspace::KinematicsWorkspace(const RobotModel& model)
     : q_(model.rest_configuration()),
@@ -42,16 +64,9 @@ void ForwardKinematics(const RobotModel& model, const Eigen::Ref<const Eigen::Ve
   for (const int j : model.topological_order()) {
     const Joint& joint = model.joint(j);
     const auto i = static_cast<size_t>(j);
-    // X_PJ = X_PJ0 * motion(q), composed on rotation and translation directly: this loop is
-    // most of the cost of a control step's kinematics.
     Eigen::Matrix3d R_PJ;
-    Vector3d p_PJ = joint.X_PJ0.translation();
-    if (joint.type == JointType::kRevolute) {
-      R_PJ.noalias() = joint.X_PJ0.linear() * AxisRotation(joint.axis, q[j]);
-    } else {
-      R_PJ = joint.X_PJ0.linear();
-      p_PJ.noalias() += R_PJ * (q[j] * joint.axis);
-    }
+    Vector3d p_PJ;
+    JointMotion(joint, q[j], R_PJ, p_PJ);
     Eigen::Isometry3d& X_WJ = ws.X_WL_[i];
     if (joint.parent == kWorld) {
       X_WJ.linear() = R_PJ;

@@ -83,16 +83,6 @@ const char* JointRoleName(JointRole role) {
   return "limb";
 }
 
-Isometry3d JointTransform(const Joint& joint, double q) {
-  Isometry3d X_PJ = joint.X_PJ0;
-  if (joint.type == JointType::kRevolute) {
-    X_PJ.linear() = joint.X_PJ0.linear() * Eigen::AngleAxisd(q, joint.axis).toRotationMatrix();
-  } else {
-    X_PJ.translation() += joint.X_PJ0.linear() * (q * joint.axis);
-  }
-  return X_PJ;
-}
-
 RobotModel::RobotModel(const RobotDescription& d) : name_(d.name), parameters_(d.parameters) {
   const size_t n = d.joints.size();
   if (n == 0) Fail("joints", "the model has no joints");
