@@ -52,6 +52,13 @@ int RunScenarioCommand(const ScenarioOptions& o) {
               << "  penetrations " << s["penetrations"] << ", nan " << s["nan_count"] << ", joint-limit violations "
               << s["joint_limit_violations"] << ", min distance " << s["min_distance_m"] << " m\n"
               << "  failing seeds " << s["failing_seeds"].dump() << "\n  " << o.out << "/summary.json\n";
+    if (o.random == 1) {
+      // One trial is a rerun: its log too, for `pointguard view` and plots.
+      const std::string trial_dir = o.out + "/trial";
+      pointguard::app::RunScenarioToDirectory(model, robot_sim::MakeRandomTrial(robot_sim::TrialSeed(o.seed, 0), model),
+                                              config, trial_dir);
+      std::cout << "  " << trial_dir << "/log.csv (the trial)\n";
+    }
     if (s["failing_seeds"].empty()) return 0;
     std::cerr << "pointguard scenario: FAIL: " << s["failing_seeds"].size() << " trial(s) unsafe; rerun one with "
               << "--random 1 --seed <seed>\n";
