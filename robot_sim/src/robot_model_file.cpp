@@ -1,5 +1,8 @@
 #include "pointguard/robot_sim/robot_model_file.h"
 
+#include "pointguard/robot_model/import.h"
+#include "pointguard/robot_model/robot_file.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cstdlib>
@@ -353,11 +356,37 @@ control::RobotModel ParseRobotModel(std::string_view yaml_text, std::string_view
   }
 }
 
+namespace {
+// A file that cannot be read or parsed is left to the native reader, whose messages name it.
+bool IsRobotFile(const std::filesystem::path& file) {
+  try {
+    return robot_model::IsRobotFile(file);
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+}  // namespace
+
 control::RobotDescription LoadRobotDescription(const std::filesystem::path& file) {
+  if (IsRobotFile(file)) {
+    try {
+      return robot_model::ImportRobot(file).description;
+    } catch (const std::runtime_error& e) {
+      throw RobotModelFileError(e.what());
+    }
+  }
   return ParseRobotDescription(ReadFile(file), file.string());
 }
 
 control::RobotModel LoadRobotModel(const std::filesystem::path& file) {
+  if (IsRobotFile(file)) {
+    const control::RobotDescription description = LoadRobotDescription(file);
+    try {
+      return control::RobotModel(description);
+    } catch (const control::ModelError& e) {
+      throw RobotModelFileError(file.string() + ": " + e.what());
+    }
+  }
   return ParseRobotModel(ReadFile(file), file.string());
 }
 

@@ -11,6 +11,9 @@
 
 #include "pointguard/robot_sim/scenario.h"
 
+#include "pointguard/control/collision_world.h"
+#include "pointguard/control/kinematics.h"
+
 namespace pointguard::robot_sim {
 namespace {
 
@@ -40,12 +43,29 @@ void AddArc(std::vector<TargetEvent>& events, Hand hand, const Vector3d& centre,
   }
 }
 
+// The catalogue's targets and the random kinds are placed for the native humanoid. Another
+// robot gets them scaled about the floor point under B by the ratio of its camera height at
+// rest to the native's, so they land at the same places on its body. The native keeps its
+// coordinates exactly (the tolerance absorbs FK rounding only).
+constexpr double kNativeCameraHeightM = 1.171322423342094;  // humanoid.yaml at rest
+double BodyScale(const control::RobotModel& model) {
+  if (model.camera().point < 0) return 1.0;
+  control::KinematicsWorkspace ws(model);
+  control::ForwardKinematics(model, model.rest_configuration(), ws);
+  const control::BodyPoint& camera = model.points()[static_cast<size_t>(model.camera().point)];
+  const double scale = ws.PointInWorld(camera.link, camera.p_LP).z() / kNativeCameraHeightM;
+  return std::abs(scale - 1.0) < 1e-9 ? 1.0 : scale;
+}
+
+void ScaleTargets(ScenarioSpec& s, double scale) {
+  for (TargetEvent& e : s.events) e.p_W *= scale;
+}
+
 }  // namespace
 
 std::span<const ScenarioInfo> ScenarioCatalog() { return kCatalog; }
 
 ScenarioSpec MakeScenario(std::string_view name, const control::RobotModel& model) {
-  (void)model;
   ScenarioSpec s;
   s.name = std::string(name);
   for (const ScenarioInfo& info : kCatalog) {
@@ -97,6 +117,7 @@ ScenarioSpec MakeScenario(std::string_view name, const control::RobotModel& mode
     throw std::runtime_error("unknown scenario '" + std::string(name) + "' (known: " + known +
                              "; or give a scenario file, e.g. robot_sim/scenarios/example.yaml)");
   }
+  ScaleTargets(s, BodyScale(model));
   return s;
 }
 
@@ -145,8 +166,8 @@ ScenarioSpec MakeRandomTrial(std::uint64_t seed, const control::RobotModel& mode
     Eigen::VectorXd q = model.rest_configuration();
     for (int j = 0; j < model.num_joints(); ++j) {
       const control::Joint& joint = model.joint(j);
-      if (joint.group == "heel") continue;
-      const double fraction = joint.group == "torso" ? 0.5 : 0.6;
+      if (joint.role == control::JointRole::kBase) continue;
+      const double fraction = joint.role == control::JointRole::kBody ? 0.5 : 0.6;
       const double half = 0.5 * (joint.upper - joint.lower);
       q[j] = std::clamp(joint.centre + fraction * half * U(-1.0, 1.0), joint.lower, joint.upper);
     }
@@ -155,7 +176,7 @@ ScenarioSpec MakeRandomTrial(std::uint64_t seed, const control::RobotModel& mode
     world.Evaluate(0.0, report);
     if (report.closest.distance > 0.02) {
       for (int j = 0; j < model.num_joints(); ++j) {
-        if (model.joint(j).group != "heel") s.initial[model.joint(j).name] = q[j];
+        if (model.joint(j).role != control::JointRole::kBase) s.initial[model.joint(j).name] = q[j];
       }
       break;
     }
@@ -192,6 +213,7 @@ ScenarioSpec MakeRandomTrial(std::uint64_t seed, const control::RobotModel& mode
       s.events.push_back({t, hand, RandomPoint(rng, kind, side), false});
     }
   }
+  ScaleTargets(s, BodyScale(model));
   std::stable_sort(s.events.begin(), s.events.end(), [](const TargetEvent& a, const TargetEvent& b) { return a.t < b.t; });
   return s;
 }

@@ -24,6 +24,8 @@ const control::Segment& SegmentOrThrow(const control::RobotModel& model, const s
   return model.segments()[static_cast<size_t>(s)];
 }
 
+constexpr double kRigidFootHalfWidth = 0.1;  // m
+
 // Rotation about B's y axis taking the downward vertical to (-sin theta, 0, -cos theta).
 Eigen::Matrix3d Pitch(double theta) { return Eigen::AngleAxisd(theta, Vector3d::UnitY()).toRotationMatrix(); }
 
@@ -53,12 +55,21 @@ WalkingPattern::WalkingPattern(const control::RobotModel& model, const WalkComma
   // Steps alternate feet; the last one brings the trailing foot beside the leading one.
   num_steps_ = command.distance > 0.0 ? static_cast<int>(std::ceil(command.distance / command.step_length - 1e-9)) + 1 : 0;
   const char* sides[2] = {"r_", "l_"};
+  poses_legs_ = true;
+  for (const char* side : sides) {
+    for (const char* part : {"thigh", "lower_leg", "foot"}) poses_legs_ = poses_legs_ && model.FindSegment(std::string(side) + part) >= 0;
+  }
   for (int i = 0; i < 2; ++i) {
+    Leg& leg = legs_[static_cast<size_t>(i)];
+    if (!poses_legs_) {
+      // Rigid legs: the feet are drawn a nominal hip half-width either side of B.
+      leg.p_BH = Vector3d(0.0, i == 0 ? -kRigidFootHalfWidth : kRigidFootHalfWidth, 0.0);
+      continue;
+    }
     const std::string side = sides[i];
     const control::Segment& thigh = SegmentOrThrow(model, side + "thigh");
     const control::Segment& lower = SegmentOrThrow(model, side + "lower_leg");
     const control::Segment& foot = SegmentOrThrow(model, side + "foot");
-    Leg& leg = legs_[static_cast<size_t>(i)];
     leg.thigh = model.FindSegment(side + "thigh");
     leg.lower_leg = model.FindSegment(side + "lower_leg");
     leg.foot = model.FindSegment(side + "foot");
@@ -161,6 +172,7 @@ void WalkingPattern::Apply(const WalkState& state, Eigen::Ref<Eigen::VectorXd> q
   q[heel_x_] = state.heel_x;
   q[heel_y_] = state.heel_y;
   q[heel_yaw_] = state.heel_yaw;
+  if (!poses_legs_) return;
   // The leg velocities by a forward difference of the pattern itself (a plan, not a
   // measurement): X_BS(t + h) X_BS(t)^-1 is the motion of each segment over h.
   constexpr double kVelocityStep = 1e-3;  // s

@@ -77,10 +77,11 @@ Eigen::Vector3d RollPitchYaw(const Eigen::Matrix3d& R) {
 }
 
 std::optional<CameraMount> HeadCameraMount(const control::RobotModel& model) {
-  const int point = model.FindPoint("camera");
+  const int point = model.camera().point;
   if (point < 0) return std::nullopt;
   const control::BodyPoint& camera = model.points()[static_cast<std::size_t>(point)];
-  return CameraMount{camera.link, robot_sim::HeadToLeftCamera(camera.p_LP), robot_sim::HeadToRightCamera(camera.p_LP)};
+  const Eigen::Vector3d& axis_L = model.camera().optical_axis_L;
+  return CameraMount{camera.link, robot_sim::HeadToLeftCamera(camera.p_LP, axis_L), robot_sim::HeadToRightCamera(camera.p_LP, axis_L)};
 }
 
 CameraMount FixedCameraMount(const control::RobotModel& model, const calibration::StereoRig& rig) {

@@ -21,18 +21,20 @@ namespace pointguard::robot_sim {
 
 inline constexpr double kHeadBaselineM = 0.065;
 
-// Left and right optical frames in the head link L (x forward, y left, z up), centred on
-// `p_LC` (the model's `camera` point): C0 at +y, C1 at -y.
-Eigen::Isometry3d HeadToLeftCamera(const Eigen::Vector3d& p_LC);
-Eigen::Isometry3d HeadToRightCamera(const Eigen::Vector3d& p_LC);
+// Left and right optical frames in the head link L (z up), centred on `p_LC` (the model's
+// camera point) and looking along `axis_L` (the model's optical axis; the native head's is its
+// x): C0 to the left of the axis, C1 to the right.
+Eigen::Isometry3d HeadToLeftCamera(const Eigen::Vector3d& p_LC, const Eigen::Vector3d& axis_L = Eigen::Vector3d::UnitX());
+Eigen::Isometry3d HeadToRightCamera(const Eigen::Vector3d& p_LC, const Eigen::Vector3d& axis_L = Eigen::Vector3d::UnitX());
 
 // The default rig at width x height (intrinsics scale with the width from 640 x 480), with
 // the head link at X_BL. Throws std::invalid_argument for a non-positive size or rate.
 calibration::StereoRig HumanoidHeadRig(int width_px, int height_px, double rate_hz,
-                                       const Eigen::Isometry3d& X_BL, const Eigen::Vector3d& p_LC);
+                                       const Eigen::Isometry3d& X_BL, const Eigen::Vector3d& p_LC,
+                                       const Eigen::Vector3d& axis_L = Eigen::Vector3d::UnitX());
 
-// The rig mounted on `model`'s head for the kinematics in `ws`: the link and offset of the
-// model's `camera` point. Throws control::ModelError when the model has no `camera` point.
+// The rig mounted on `model`'s camera (RobotModel::camera(): its point's link, offset and
+// optical axis) for the kinematics in `ws`. Throws control::ModelError without a camera.
 calibration::StereoRig HumanoidHeadRig(int width_px, int height_px, double rate_hz,
                                        const control::RobotModel& model,
                                        const control::KinematicsWorkspace& ws);

@@ -24,6 +24,9 @@ control::RobotDescription ParseRobotDescription(std::string_view yaml_text, std:
 // are reported with the file name and line too.
 control::RobotModel ParseRobotModel(std::string_view yaml_text, std::string_view source);
 
+// Either kind of model file: the native YAML, or a robot file naming a URDF (robot_model's
+// IsRobotFile), which is imported (its warnings are `pointguard model check`'s to show; its
+// errors are RobotModelFileError too, naming the file, field and value).
 control::RobotDescription LoadRobotDescription(const std::filesystem::path& file);
 control::RobotModel LoadRobotModel(const std::filesystem::path& file);
 

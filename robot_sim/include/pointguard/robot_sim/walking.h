@@ -9,8 +9,10 @@
 // The legs are posed by planar two-link inverse kinematics from the hip to the ankle
 // (knees bend forward; a leg too short to reach is held straight towards the ankle).
 //
-// Construction looks up the joints and segments by name and throws std::runtime_error naming
-// a missing one; Evaluate and Apply allocate nothing and never throw.
+// Construction looks up the heel joints and the leg segments (r_/l_ thigh, lower_leg, foot) by
+// name and throws std::runtime_error naming a missing joint. A model without those segments (an
+// imported robot whose legs are locked into its base) walks with rigid legs: only B moves. Evaluate
+// and Apply allocate nothing and never throw.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -54,6 +56,7 @@ class WalkingPattern {
   int num_steps() const { return num_steps_; }
   double end_time() const { return command_.start_time + num_steps_ * command_.step_period; }
   std::array<int, 3> heel_joints() const { return {heel_x_, heel_y_, heel_yaw_}; }
+  bool poses_legs() const { return poses_legs_; }
 
  private:
   struct Leg {
@@ -72,6 +75,7 @@ class WalkingPattern {
   int num_steps_ = 0;
   int heel_x_ = -1, heel_y_ = -1, heel_yaw_ = -1;
   std::array<Leg, 2> legs_;
+  bool poses_legs_ = false;
 };
 
 }  // namespace pointguard::robot_sim
