@@ -6,7 +6,8 @@
 
 namespace pointguard::control {
 
-CollisionReport::CollisionReport(int capacity) : near_(static_cast<size_t>(capacity)) {}
+CollisionReport::CollisionReport(int capacity)
+    : near_(static_cast<size_t>(capacity)), near_primitives_(static_cast<size_t>(capacity)) {}
 
 CollisionWorld::CollisionWorld(const RobotModel& model, int extra_segments, int extra_primitives,
                                int extra_pairs)
@@ -16,14 +17,38 @@ CollisionWorld::CollisionWorld(const RobotModel& model, int extra_segments, int 
   segments_.reserve(model.segments().size() + static_cast<size_t>(extra_segments));
   primitives_S_.reserve(num_primitives + static_cast<size_t>(extra_primitives));
   primitives_W_.reserve(primitives_S_.capacity());
+  bounds_W_.reserve(primitives_S_.capacity());
   pairs_.reserve(model.collision_pairs().size() + static_cast<size_t>(extra_pairs));
+  pair_bounds_.reserve(pairs_.capacity());
   for (const Segment& s : model.segments()) {
     segments_.push_back({s.name, s.link, static_cast<int>(primitives_S_.size()),
                          static_cast<int>(s.primitives.size()), true, Eigen::Isometry3d::Identity()});
     primitives_S_.insert(primitives_S_.end(), s.primitives.begin(), s.primitives.end());
   }
   primitives_W_ = primitives_S_;
+  bounds_W_.resize(primitives_W_.size());
+  for (Entry& e : segments_) UpdateBounds(e);
   pairs_.assign(model.collision_pairs().begin(), model.collision_pairs().end());
+}
+
+void CollisionWorld::UpdateBounds(Entry& e) {
+  if (e.count == 0) return;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (int k = e.first; k < e.first + e.count; ++k) {
+    const Primitive& p = primitives_W_[static_cast<size_t>(k)];
+    Bound& b = bounds_W_[static_cast<size_t>(k)];
+    b.c_W = 0.5 * (p.a + p.b);
+    b.r = 0.5 * (p.b - p.a).norm() + p.radius;
+    lo = lo.cwiseMin(b.c_W - Eigen::Vector3d::Constant(b.r));
+    hi = hi.cwiseMax(b.c_W + Eigen::Vector3d::Constant(b.r));
+  }
+  e.bound_c_W = 0.5 * (lo + hi);
+  e.bound_r = 0.0;
+  for (int k = e.first; k < e.first + e.count; ++k) {
+    const Bound& b = bounds_W_[static_cast<size_t>(k)];
+    e.bound_r = std::max(e.bound_r, (b.c_W - e.bound_c_W).norm() + b.r);
+  }
 }
 
 int CollisionWorld::AddSegment(std::string_view name, int link, std::span<const Primitive> primitives,
@@ -46,6 +71,8 @@ int CollisionWorld::AddSegment(std::string_view name, int link, std::span<const 
                        static_cast<int>(primitives.size()), enabled, Eigen::Isometry3d::Identity()});
   primitives_S_.insert(primitives_S_.end(), primitives.begin(), primitives.end());
   primitives_W_.insert(primitives_W_.end(), primitives.begin(), primitives.end());
+  bounds_W_.resize(primitives_W_.size());
+  UpdateBounds(segments_.back());
   return num_segments() - 1;
 }
 
@@ -58,6 +85,7 @@ void CollisionWorld::AddPair(int a, int b) {
     throw std::runtime_error("collision world: no room reserved for another pair; raise extra_pairs");
   }
   pairs_.push_back({a, b});
+  pair_bounds_.resize(pairs_.size());
 }
 
 int CollisionWorld::FindSegment(std::string_view name) const {
@@ -121,6 +149,7 @@ void CollisionWorld::UpdatePoses(const KinematicsWorkspace& ws) {
       p_W.a = X_WS * p_S.a;
       p_W.b = p_S.kind == Primitive::Kind::kSphere ? p_W.a : Eigen::Vector3d(X_WS * p_S.b);
     }
+    UpdateBounds(e);
   }
 }
 
@@ -139,7 +168,11 @@ SegmentDistance CollisionWorld::Distance(int a, int b) const {
   best.link_b = eb.link;
   best.distance = std::numeric_limits<double>::infinity();
   for (int i = ea.first; i < ea.first + ea.count; ++i) {
+    const Bound& bi = bounds_W_[static_cast<size_t>(i)];
     for (int k = eb.first; k < eb.first + eb.count; ++k) {
+      const Bound& bk = bounds_W_[static_cast<size_t>(k)];
+      // A pair that cannot be strictly closer than the best so far would not replace it.
+      if (ea.count + eb.count > 2 && LowerBound(bi.c_W, bi.r, bk.c_W, bk.r) >= best.distance) continue;
       const SignedDistance d =
           PrimitiveDistance(primitives_W_[static_cast<size_t>(i)], primitives_W_[static_cast<size_t>(k)]);
       if (d.distance < best.distance) {
@@ -153,24 +186,83 @@ SegmentDistance CollisionWorld::Distance(int a, int b) const {
   return best;
 }
 
+void CollisionWorld::AddNearPrimitives(const SegmentDistance& closest, double threshold,
+                                       CollisionReport& report) const {
+  const Entry& ea = segments_[static_cast<size_t>(closest.segment_a)];
+  const Entry& eb = segments_[static_cast<size_t>(closest.segment_b)];
+  if (ea.count == 1 && eb.count == 1) return;
+  for (int i = ea.first; i < ea.first + ea.count; ++i) {
+    const Bound& bi = bounds_W_[static_cast<size_t>(i)];
+    for (int k = eb.first; k < eb.first + eb.count; ++k) {
+      const Bound& bk = bounds_W_[static_cast<size_t>(k)];
+      if (LowerBound(bi.c_W, bi.r, bk.c_W, bk.r) >= threshold) continue;
+      const SignedDistance d =
+          PrimitiveDistance(primitives_W_[static_cast<size_t>(i)], primitives_W_[static_cast<size_t>(k)]);
+      if (!(d.distance < threshold) || (d.p_A == closest.p_WA && d.p_B == closest.p_WB)) continue;
+      if (report.num_near_primitives_ >= static_cast<int>(report.near_primitives_.size())) {
+        report.truncated = true;
+        return;
+      }
+      SegmentDistance& out = report.near_primitives_[static_cast<size_t>(report.num_near_primitives_++)];
+      out = closest;
+      out.distance = d.distance;
+      out.p_WA = d.p_A;
+      out.p_WB = d.p_B;
+      out.nhat_BA_W = d.nhat_BA;
+    }
+  }
+}
+
 void CollisionWorld::Evaluate(std::span<const SegmentPair> pairs, double threshold,
-                              CollisionReport& report) const {
+                              CollisionReport& report, double primitive_threshold) const {
   report.num_evaluated = 0;
   report.num_near_ = 0;
+  report.num_near_primitives_ = 0;
   report.truncated = false;
   report.closest = SegmentDistance{};
   report.closest.distance = std::numeric_limits<double>::infinity();
-  for (const SegmentPair& pair : pairs) {
-    if (!segments_[static_cast<size_t>(pair.a)].enabled || !segments_[static_cast<size_t>(pair.b)].enabled) continue;
-    const SegmentDistance d = Distance(pair.a, pair.b);
+  // Broad phase: each pair's lower bound from the segments' spheres. Pass 1 evaluates, in list
+  // order, the pairs that may be closer than either threshold: near() and near_primitives()
+  // are exact. Pass 2 finds the closest pair exactly among the rest, skipping a pair whose
+  // bound is no less than the best distance so far.
+  const double cut = std::max(threshold, primitive_threshold);
+  const bool own = pairs.data() == pairs_.data();
+  size_t closest_index = 0;  // list order breaks ties between equal distances, as one pass would
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    const SegmentPair& pair = pairs[i];
+    const Entry& ea = segments_[static_cast<size_t>(pair.a)];
+    const Entry& eb = segments_[static_cast<size_t>(pair.b)];
+    const double bound = LowerBound(ea.bound_c_W, ea.bound_r, eb.bound_c_W, eb.bound_r);
+    if (own) pair_bounds_[i] = bound;
+    if (!ea.enabled || !eb.enabled) continue;
     ++report.num_evaluated;
-    if (d.distance < report.closest.distance) report.closest = d;
+    if (!(bound < cut)) continue;
+    const SegmentDistance d = Distance(pair.a, pair.b);
+    if (d.distance < report.closest.distance) {
+      report.closest = d;
+      closest_index = i;
+    }
     if (d.distance < threshold) {
       if (report.num_near_ < report.capacity()) {
         report.near_[static_cast<size_t>(report.num_near_++)] = d;
       } else {
         report.truncated = true;
       }
+    }
+    if (d.distance < primitive_threshold) AddNearPrimitives(d, primitive_threshold, report);
+  }
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    const SegmentPair& pair = pairs[i];
+    const Entry& ea = segments_[static_cast<size_t>(pair.a)];
+    const Entry& eb = segments_[static_cast<size_t>(pair.b)];
+    if (!ea.enabled || !eb.enabled) continue;
+    const double bound = own ? pair_bounds_[i] : LowerBound(ea.bound_c_W, ea.bound_r, eb.bound_c_W, eb.bound_r);
+    const double best = report.closest.distance;
+    if (bound < cut || bound > best || (bound == best && i > closest_index)) continue;
+    const SegmentDistance d = Distance(pair.a, pair.b);
+    if (d.distance < best || (d.distance == best && i < closest_index)) {
+      report.closest = d;
+      closest_index = i;
     }
   }
 }

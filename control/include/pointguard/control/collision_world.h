@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <limits>
 #include <span>
 #include <string>
 #include <string_view>
@@ -36,6 +37,9 @@ struct SegmentDistance {
 // The outcome of evaluating a pair list. Invariant: when num_evaluated > 0, `closest` is the
 // evaluated pair of smallest distance and near() holds every evaluated pair with distance <
 // threshold, in pair-list order (at most capacity(); `truncated` says some were dropped).
+// near_primitives() holds, for pairs of segments made of several primitives, every primitive
+// pair other than the closest one with distance < the primitive threshold: a constraint on the
+// closest primitives alone lets the next pair of the same two segments close in.
 class CollisionReport {
  public:
   explicit CollisionReport(int capacity = 64);  // allocates once
@@ -43,12 +47,17 @@ class CollisionReport {
   SegmentDistance closest;
   bool truncated = false;
   std::span<const SegmentDistance> near() const { return {near_.data(), static_cast<size_t>(num_near_)}; }
+  std::span<const SegmentDistance> near_primitives() const {
+    return {near_primitives_.data(), static_cast<size_t>(num_near_primitives_)};
+  }
   int capacity() const { return static_cast<int>(near_.size()); }
 
  private:
   friend class CollisionWorld;
   std::vector<SegmentDistance> near_;
+  std::vector<SegmentDistance> near_primitives_;  // as many as near_
   int num_near_ = 0;
+  int num_near_primitives_ = 0;
 };
 
 class CollisionWorld {
@@ -98,11 +107,20 @@ class CollisionWorld {
   // Distance between segments a and b at the last UpdatePoses (enabled or not).
   SegmentDistance Distance(int a, int b) const;
   // Evaluates `pairs` (skipping any with a disabled segment) into `report`.
-  void Evaluate(std::span<const SegmentPair> pairs, double threshold, CollisionReport& report) const;
+  // Primitive pairs closer than `primitive_threshold` (none by default) go to near_primitives().
+  void Evaluate(std::span<const SegmentPair> pairs, double threshold, CollisionReport& report,
+                double primitive_threshold = -std::numeric_limits<double>::infinity()) const;
   // Evaluates the world's own pair list.
-  void Evaluate(double threshold, CollisionReport& report) const { Evaluate(pairs_, threshold, report); }
+  void Evaluate(double threshold, CollisionReport& report,
+                double primitive_threshold = -std::numeric_limits<double>::infinity()) const {
+    Evaluate(pairs_, threshold, report, primitive_threshold);
+  }
 
  private:
+  // Appends the primitive pairs of closest's two segments, other than closest's own, that are
+  // closer than `threshold`.
+  void AddNearPrimitives(const SegmentDistance& closest, double threshold, CollisionReport& report) const;
+
   struct Entry {
     std::string name;
     int link = kWorld;
@@ -116,12 +134,28 @@ class CollisionWorld {
     Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  // v_L and w_L in W, at the last UpdatePoses
     Eigen::Vector3d w_W = Eigen::Vector3d::Zero();
     Eigen::Vector3d p_WLo = Eigen::Vector3d::Zero();  // m, the link origin in W
+    Eigen::Vector3d bound_c_W = Eigen::Vector3d::Zero();  // a sphere enclosing the primitives in W
+    double bound_r = 0.0;
   };
+  // A sphere enclosing one primitive, in W: the broad phase. Its distance to another bounds
+  // the primitives' from below, so a pair is skipped only where it cannot change a result.
+  struct Bound {
+    Eigen::Vector3d c_W = Eigen::Vector3d::Zero();
+    double r = 0.0;
+  };
+  // 1 nm less than the spheres' distance: rounding never lets a bound exceed the exact distance.
+  static double LowerBound(const Eigen::Vector3d& c_a, double r_a, const Eigen::Vector3d& c_b, double r_b) {
+    return (c_a - c_b).norm() - r_a - r_b - 1e-9;
+  }
+  // The bounds of segment e's world primitives and of the segment.
+  void UpdateBounds(Entry& e);
   int num_links_ = 0;
   std::vector<Entry> segments_;
   std::vector<Primitive> primitives_S_;  // in each segment's frame
   std::vector<Primitive> primitives_W_;  // in W
+  std::vector<Bound> bounds_W_;          // one per primitive of primitives_W_
   std::vector<SegmentPair> pairs_;
+  mutable std::vector<double> pair_bounds_;  // Evaluate's scratch: each pair's lower bound
 };
 
 }  // namespace pointguard::control
