@@ -180,7 +180,7 @@ const StepResult& Controller::Step(const Eigen::Ref<const Eigen::VectorXd>& q) {
   UpdateTargets();
   UpdateGazeCapsules();
   world_.UpdatePoses(kinematics_);
-  world_.Evaluate(config_.d_safe, report_);
+  world_.Evaluate(config_.d_safe, report_, config_.safety_filter ? config_.d_a : -kInf);
   UpdateContactGoals();
   SelectPairs();
 
@@ -442,13 +442,31 @@ void Controller::Filter() {
     r.filter.active = r.filter.correction > 0.0;
     return;
   }
-  // Velocity dampers on every yellow pair: J_y qdot + drift >= -xi (d - d_s) / (d_a - d_s).
-  h_.resize(num_rows_);
+  // Velocity dampers J_y qdot + drift >= -xi (d - d_s) / (d_a - d_s): on every avoidance row,
+  // then on the yellow pairs beyond kMaxAvoidRows and the further primitive pairs of yellow
+  // segment pairs (closing one pair of capsules must not close the next).
   const double span = config_.d_a - config_.damper_stop;
-  for (int i = 0; i < num_rows_; ++i) {
-    h_[i] = -config_.damper_speed * (avoid_distance_[i] - config_.damper_stop) / span - avoid_drift_[i];
+  auto bound = [&](double distance, double drift) {
+    return -config_.damper_speed * (distance - config_.damper_stop) / span - drift;
+  };
+  const int extra_yellow = num_yellow_ - num_rows_;
+  const int rows = std::min(kMaxDamperRows, num_yellow_ + static_cast<int>(report_.near_primitives().size()));
+  G_damper_.resize(rows, n_);
+  h_.resize(rows);
+  G_damper_.topRows(num_rows_) = J_avoid_;
+  for (int i = 0; i < num_rows_; ++i) h_[i] = bound(avoid_distance_[i], avoid_drift_[i]);
+  for (int i = num_rows_; i < rows; ++i) {
+    const int k = i - num_rows_;
+    const SegmentDistance& pair = k < extra_yellow ? yellow_[static_cast<size_t>(num_rows_ + k)]
+                                                   : report_.near_primitives()[static_cast<size_t>(k - extra_yellow)];
+    RelativeNormalJacobian(model_, kinematics_, pair.link_a, pair.p_WA, pair.link_b, pair.p_WB, pair.nhat_BA_W,
+                           model_.all_joints(), G_damper_.row(i));
+    G_damper_.row(i) = G_damper_.row(i).cwiseProduct(controlled_.transpose());
+    const double drift = pair.nhat_BA_W.dot(world_.SegmentPointVelocity(pair.segment_a, pair.p_WA) -
+                                            world_.SegmentPointVelocity(pair.segment_b, pair.p_WB));
+    h_[i] = bound(pair.distance, drift);
   }
-  r.filter = FilterVelocity(qdot_blend_, mobility_, lo_, hi_, J_avoid_, h_, r.qdot);
+  r.filter = FilterVelocity(qdot_blend_, mobility_, lo_, hi_, G_damper_, h_, r.qdot);
 }
 
 }  // namespace pointguard::control

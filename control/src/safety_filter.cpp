@@ -16,14 +16,14 @@ void Clamp(const JointVector& y, const JointVector& lo, const JointVector& hi, J
 }  // namespace
 
 SafetyFilterResult FilterVelocity(const JointVector& x_des, const JointVector& w_inv,
-                                  const JointVector& lo, const JointVector& hi, const AvoidJacobian& G,
-                                  const AvoidVector& h, JointVector& x_out) {
+                                  const JointVector& lo, const JointVector& hi, const DamperJacobian& G,
+                                  const DamperVector& h, JointVector& x_out) {
   SafetyFilterResult result;
   const Eigen::Index n = x_des.size();
   const Eigen::Index m = G.rows();
   JointVector y = x_des;  // unclamped primal, x_des + W^-1 G^T lambda
   Clamp(y, lo, hi, x_out);
-  AvoidVector lambda = AvoidVector::Zero(m);
+  DamperVector lambda = DamperVector::Zero(m);
   auto worst_violation = [&] {
     double worst = 0.0;
     for (Eigen::Index i = 0; i < m; ++i) worst = std::max(worst, h[i] - G.row(i).dot(x_out));

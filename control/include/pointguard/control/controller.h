@@ -218,7 +218,8 @@ class Controller {
   AvoidVector avoid_force_;
   JointVector xi_, xi_t_, qdot_wbm_, qdot_ca_, qdot_blend_;
   JointVector lo_, hi_;
-  AvoidVector h_;
+  DamperJacobian G_damper_;  // the safety filter's rows: J_avoid_'s, then the damper-only ones
+  DamperVector h_;
   std::vector<SegmentDistance> yellow_;  // sized at construction; num_yellow_ are valid
   int num_yellow_ = 0;
   int num_rows_ = 0;  // rows of J_avoid_: the yellow pairs, closest first, at most kMaxAvoidRows

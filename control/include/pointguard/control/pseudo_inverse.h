@@ -25,6 +25,9 @@ namespace pointguard::control {
 
 inline constexpr int kMaxJoints = 32;     // the largest model the controllers accept
 inline constexpr int kMaxAvoidRows = 16;  // collision-avoidance rows (pairs) per step
+// Velocity-damper rows per step: every yellow pair, and each further primitive pair of a
+// yellow segment pair that is inside d_a too (a multi-capsule fit).
+inline constexpr int kMaxDamperRows = 64;
 
 // Joint-space vectors and Jacobians of at most kMaxJoints columns, stored in place.
 using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1>;
@@ -32,6 +35,8 @@ template <int Rows>
 using RowsJacobian = Eigen::Matrix<double, Rows, Eigen::Dynamic, 0, Rows, kMaxJoints>;
 using AvoidJacobian = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxAvoidRows, kMaxJoints>;
 using AvoidVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxAvoidRows, 1>;
+using DamperJacobian = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDamperRows, kMaxJoints>;
+using DamperVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDamperRows, 1>;
 
 template <int Rows>
 class SelectivelyDampedInverse {

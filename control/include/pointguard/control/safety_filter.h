@@ -37,7 +37,7 @@ struct SafetyFilterResult {
 
 // G: m x n rows g_i, h: m bounds. lo <= hi element-wise. x_out gets the filtered velocity.
 SafetyFilterResult FilterVelocity(const JointVector& x_des, const JointVector& w_inv,
-                                  const JointVector& lo, const JointVector& hi, const AvoidJacobian& G,
-                                  const AvoidVector& h, JointVector& x_out);
+                                  const JointVector& lo, const JointVector& hi, const DamperJacobian& G,
+                                  const DamperVector& h, JointVector& x_out);
 
 }  // namespace pointguard::control
