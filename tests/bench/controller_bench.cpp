@@ -1,8 +1,10 @@
 // The full Controller::Step (forward kinematics, every pair, both controllers, blending and
 // the safety filter) in both avoidance modes, on the postures of the paper's experiments;
 // then the paper vs multi-pair smoothness comparison around closest-pair switches, side by
-// side. Goal: median <= 10 us and p99 <= 50 us per Step on one core (the paper's budget is
-// 5 ms).
+// side. The same Step on TALOS (robot_sim/robots/talos/talos.yaml: 18 dof, 33 segments, 214
+// SRDF-filtered pairs), on the same scenarios scaled to its body. Goals per Step on one core:
+// the native humanoid median <= 10 us (paper mode <= 5 us) and p99 <= 50 us; TALOS median
+// <= 20 us. The paper's budget is 5 ms.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -21,18 +23,24 @@ namespace {
 
 using namespace pointguard;
 
-const control::RobotModel& Model() {
-  static const control::RobotModel model =
+constexpr const char* kHumanoid = "humanoid";
+constexpr const char* kTalos = "talos";
+
+const control::RobotModel& Model(const std::string& robot = kHumanoid) {
+  static const control::RobotModel humanoid =
       robot_sim::LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
-  return model;
+  if (robot == kHumanoid) return humanoid;
+  static const control::RobotModel talos =
+      robot_sim::LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/robots/talos/talos.yaml");
+  return talos;
 }
 
 // Records the configurations of a scenario run, so that the benchmark replays real postures
 // (green, yellow and orange zones) rather than one easy one.
-std::vector<Eigen::VectorXd> Postures(const char* scenario, control::AvoidanceMode mode) {
-  control::ControllerConfig config = control::ControllerConfig::FromModel(Model());
+std::vector<Eigen::VectorXd> Postures(const char* robot, const char* scenario, control::AvoidanceMode mode) {
+  control::ControllerConfig config = control::ControllerConfig::FromModel(Model(robot));
   config.mode = mode;
-  robot_sim::ScenarioRun run(Model(), robot_sim::MakeScenario(scenario, Model()), config);
+  robot_sim::ScenarioRun run(Model(robot), robot_sim::MakeScenario(scenario, Model(robot)), config);
   std::vector<Eigen::VectorXd> q;
   while (run.Tick()) q.push_back(run.q_stepped());
   return q;
@@ -50,12 +58,13 @@ double Quantile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
 }
 
-void BM_Step(benchmark::State& state, const char* scenario, control::AvoidanceMode mode) {
-  const std::vector<Eigen::VectorXd> postures = Postures(scenario, mode);
-  control::ControllerConfig config = control::ControllerConfig::FromModel(Model());
+void BM_Step(benchmark::State& state, const char* robot, const char* scenario, control::AvoidanceMode mode) {
+  const control::RobotModel& model = Model(robot);
+  const std::vector<Eigen::VectorXd> postures = Postures(robot, scenario, mode);
+  control::ControllerConfig config = control::ControllerConfig::FromModel(model);
   config.mode = mode;
-  control::Controller controller(Model(), config);
-  const robot_sim::ScenarioSpec spec = robot_sim::MakeScenario(scenario, Model());
+  control::Controller controller(model, config);
+  const robot_sim::ScenarioSpec spec = robot_sim::MakeScenario(scenario, model);
   for (const robot_sim::TargetEvent& e : spec.events) controller.SetTarget(e.hand, e.p_W);
   std::vector<double> samples;
   samples.reserve(postures.size() * 8);
@@ -71,42 +80,57 @@ void BM_Step(benchmark::State& state, const char* scenario, control::AvoidanceMo
   state.counters["median_us"] = Quantile(samples, 0.5);
   state.counters["p99_us"] = Quantile(samples, 0.99);
   state.counters["max_us"] = Quantile(samples, 1.0);
-  Samples()[scenario][mode == control::AvoidanceMode::kPaper ? 0 : 1] = std::move(samples);
+  Samples()[std::string(robot) + " " + scenario][mode == control::AvoidanceMode::kPaper ? 0 : 1] = std::move(samples);
 }
 
-// The goal, side by side for both modes: median and p99 of the wall time of one Step.
+// The goals, side by side for both modes: median and p99 of the wall time of one Step.
 void PrintStepTimes() {
-  constexpr double kMedianGoal = 10.0, kP99Goal = 50.0;  // us
-  std::printf("\nFull Controller::Step wall time [us] (goal: median <= %.0f, p99 <= %.0f in both modes)\n", kMedianGoal,
-              kP99Goal);
-  std::printf("%-26s %10s %10s | %10s %10s | %s\n", "postures of", "paper:med", "p99", "multi:med", "p99", "goal");
-  std::array<std::vector<double>, 2> all;
-  auto row = [&](const std::string& name, const std::array<std::vector<double>, 2>& s) {
+  constexpr double kMedianGoal = 10.0, kPaperMedianGoal = 5.0, kP99Goal = 50.0, kTalosMedianGoal = 20.0;  // us
+  std::printf("\nFull Controller::Step wall time [us] (goals: humanoid median <= %.0f, paper mode <= %.0f, p99 <= %.0f; "
+              "talos median <= %.0f)\n",
+              kMedianGoal, kPaperMedianGoal, kP99Goal, kTalosMedianGoal);
+  std::printf("%-34s %10s %10s | %10s %10s | %s\n", "postures of", "paper:med", "p99", "multi:med", "p99", "goal");
+  std::map<std::string, std::array<std::vector<double>, 2>> all;
+  auto row = [&](const std::string& name, const std::array<std::vector<double>, 2>& s, bool talos) {
     bool met = true;
     double m[2], p[2];
     for (int k = 0; k < 2; ++k) {
       m[k] = Quantile(s[static_cast<size_t>(k)], 0.5);
       p[k] = Quantile(s[static_cast<size_t>(k)], 0.99);
-      met = met && !s[static_cast<size_t>(k)].empty() && m[k] <= kMedianGoal && p[k] <= kP99Goal;
+      const double median_goal = talos ? kTalosMedianGoal : k == 0 ? kPaperMedianGoal : kMedianGoal;
+      met = met && !s[static_cast<size_t>(k)].empty() && m[k] <= median_goal && (talos || p[k] <= kP99Goal);
     }
-    std::printf("%-26s %10.2f %10.2f | %10.2f %10.2f | %s\n", name.c_str(), m[0], p[0], m[1], p[1], met ? "met" : "NOT met");
+    std::printf("%-34s %10.2f %10.2f | %10.2f %10.2f | %s\n", name.c_str(), m[0], p[0], m[1], p[1], met ? "met" : "NOT met");
   };
-  for (const auto& [scenario, s] : Samples()) {
-    row(scenario, s);
-    for (size_t k = 0; k < 2; ++k) all[k].insert(all[k].end(), s[k].begin(), s[k].end());
+  for (const auto& [name, s] : Samples()) {
+    const std::string robot = name.substr(0, name.find(' '));
+    row(name, s, robot == kTalos);
+    for (size_t k = 0; k < 2; ++k) all[robot][k].insert(all[robot][k].end(), s[k].begin(), s[k].end());
   }
-  row("all", all);
+  for (const auto& [robot, s] : all) row(robot + " all", s, robot == kTalos);
 }
 
-BENCHMARK_CAPTURE(BM_Step, arms_crossing_paper, "arms_crossing", control::AvoidanceMode::kPaper);
-BENCHMARK_CAPTURE(BM_Step, arms_crossing_multi, "arms_crossing", control::AvoidanceMode::kMultiPair);
-BENCHMARK_CAPTURE(BM_Step, through_body_paper, "trajectory_through_body", control::AvoidanceMode::kPaper);
-BENCHMARK_CAPTURE(BM_Step, through_body_multi, "trajectory_through_body", control::AvoidanceMode::kMultiPair);
-BENCHMARK_CAPTURE(BM_Step, extreme_paper, "extreme_posture", control::AvoidanceMode::kPaper);
-BENCHMARK_CAPTURE(BM_Step, extreme_multi, "extreme_posture", control::AvoidanceMode::kMultiPair);
-// A goal inside the body: the contact goal's search for the closest clear point runs each Step.
-BENCHMARK_CAPTURE(BM_Step, inside_body_paper, "target_inside_body", control::AvoidanceMode::kPaper);
-BENCHMARK_CAPTURE(BM_Step, inside_body_multi, "target_inside_body", control::AvoidanceMode::kMultiPair);
+// Each robot on the same four scenarios, in both modes. target_inside_body: the contact goal's
+// search for the closest clear point runs each Step.
+void RegisterStepBenchmarks() {
+  struct Case {
+    const char* label;
+    const char* scenario;
+  };
+  constexpr Case kCases[] = {{"arms_crossing", "arms_crossing"},
+                             {"through_body", "trajectory_through_body"},
+                             {"extreme", "extreme_posture"},
+                             {"inside_body", "target_inside_body"}};
+  for (const char* robot : {kHumanoid, kTalos}) {
+    for (const Case& c : kCases) {
+      for (const control::AvoidanceMode mode : {control::AvoidanceMode::kPaper, control::AvoidanceMode::kMultiPair}) {
+        const std::string name = std::string("BM_Step/") + robot + "_" + c.label +
+                                 (mode == control::AvoidanceMode::kPaper ? "_paper" : "_multi");
+        benchmark::RegisterBenchmark(name.c_str(), BM_Step, robot, c.scenario, mode);
+      }
+    }
+  }
+}
 
 // Peak joint acceleration and jerk within +-50 ms of each closest-pair switch.
 void PrintSmoothness() {
@@ -132,6 +156,7 @@ void PrintSmoothness() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  RegisterStepBenchmarks();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
