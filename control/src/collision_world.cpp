@@ -18,6 +18,7 @@ CollisionWorld::CollisionWorld(const RobotModel& model, int extra_segments, int 
   primitives_S_.reserve(num_primitives + static_cast<size_t>(extra_primitives));
   primitives_W_.reserve(primitives_S_.capacity());
   bounds_W_.reserve(primitives_S_.capacity());
+  bound_r_S_.reserve(primitives_S_.capacity());
   pairs_.reserve(model.collision_pairs().size() + static_cast<size_t>(extra_pairs));
   pair_bounds_.reserve(pairs_.capacity());
   for (const Segment& s : model.segments()) {
@@ -27,27 +28,35 @@ CollisionWorld::CollisionWorld(const RobotModel& model, int extra_segments, int 
   }
   primitives_W_ = primitives_S_;
   bounds_W_.resize(primitives_W_.size());
-  for (Entry& e : segments_) UpdateBounds(e);
+  bound_r_S_.resize(primitives_W_.size());
+  for (Entry& e : segments_) ComputeBounds(e);
   pairs_.assign(model.collision_pairs().begin(), model.collision_pairs().end());
 }
 
-void CollisionWorld::UpdateBounds(Entry& e) {
+void CollisionWorld::ComputeBounds(Entry& e) {
   if (e.count == 0) return;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
   for (int k = e.first; k < e.first + e.count; ++k) {
-    const Primitive& p = primitives_W_[static_cast<size_t>(k)];
-    Bound& b = bounds_W_[static_cast<size_t>(k)];
-    b.c_W = 0.5 * (p.a + p.b);
-    b.r = 0.5 * (p.b - p.a).norm() + p.radius;
-    lo = lo.cwiseMin(b.c_W - Eigen::Vector3d::Constant(b.r));
-    hi = hi.cwiseMax(b.c_W + Eigen::Vector3d::Constant(b.r));
+    const Primitive& p = primitives_S_[static_cast<size_t>(k)];
+    const Eigen::Vector3d c = 0.5 * (p.a + p.b);
+    const double r = 0.5 * (p.b - p.a).norm() + p.radius;
+    bound_r_S_[static_cast<size_t>(k)] = r;
+    bounds_W_[static_cast<size_t>(k)].r = r;
+    lo = lo.cwiseMin(c - Eigen::Vector3d::Constant(r));
+    hi = hi.cwiseMax(c + Eigen::Vector3d::Constant(r));
   }
-  e.bound_c_W = 0.5 * (lo + hi);
-  e.bound_r = 0.0;
+  e.bound_c_S = 0.5 * (lo + hi);
+  e.bound_r_S = 0.0;
   for (int k = e.first; k < e.first + e.count; ++k) {
-    const Bound& b = bounds_W_[static_cast<size_t>(k)];
-    e.bound_r = std::max(e.bound_r, (b.c_W - e.bound_c_W).norm() + b.r);
+    const Primitive& p = primitives_S_[static_cast<size_t>(k)];
+    e.bound_r_S = std::max(e.bound_r_S, (0.5 * (p.a + p.b) - e.bound_c_S).norm() + bound_r_S_[static_cast<size_t>(k)]);
+  }
+  e.bound_r = e.bound_r_S;
+  e.bound_c_W = e.bound_c_S;
+  for (int k = e.first; k < e.first + e.count; ++k) {
+    const Primitive& p = primitives_W_[static_cast<size_t>(k)];
+    bounds_W_[static_cast<size_t>(k)].c_W = 0.5 * (p.a + p.b);
   }
 }
 
@@ -72,7 +81,8 @@ int CollisionWorld::AddSegment(std::string_view name, int link, std::span<const 
   primitives_S_.insert(primitives_S_.end(), primitives.begin(), primitives.end());
   primitives_W_.insert(primitives_W_.end(), primitives.begin(), primitives.end());
   bounds_W_.resize(primitives_W_.size());
-  UpdateBounds(segments_.back());
+  bound_r_S_.resize(primitives_W_.size());
+  ComputeBounds(segments_.back());
   return num_segments() - 1;
 }
 
@@ -126,9 +136,14 @@ Eigen::Vector3d CollisionWorld::SegmentPointVelocity(int s, const Eigen::Vector3
 
 void CollisionWorld::SetPrimitive(int s, int k, const Primitive& primitive_S) {
   assert(s >= 0 && s < num_segments() && k >= 0 && k < num_primitives(s));
-  Primitive& p = primitives_S_[static_cast<size_t>(segments_[static_cast<size_t>(s)].first + k)];
+  Entry& e = segments_[static_cast<size_t>(s)];
+  Primitive& p = primitives_S_[static_cast<size_t>(e.first + k)];
   p = primitive_S;
   if (p.kind == Primitive::Kind::kSphere) p.b = p.a;
+  ComputeBounds(e);
+  // primitives_W_ keeps the old primitive until UpdatePoses: cull nothing of e until then.
+  e.bound_r = std::numeric_limits<double>::infinity();
+  for (int i = e.first; i < e.first + e.count; ++i) bounds_W_[static_cast<size_t>(i)].r = e.bound_r;
 }
 
 void CollisionWorld::UpdatePoses(const KinematicsWorkspace& ws) {
@@ -149,7 +164,13 @@ void CollisionWorld::UpdatePoses(const KinematicsWorkspace& ws) {
       p_W.a = X_WS * p_S.a;
       p_W.b = p_S.kind == Primitive::Kind::kSphere ? p_W.a : Eigen::Vector3d(X_WS * p_S.b);
     }
-    UpdateBounds(e);
+    for (int k = e.first; k < e.first + e.count; ++k) {
+      const Primitive& p_W = primitives_W_[static_cast<size_t>(k)];
+      bounds_W_[static_cast<size_t>(k)].c_W = 0.5 * (p_W.a + p_W.b);
+      bounds_W_[static_cast<size_t>(k)].r = bound_r_S_[static_cast<size_t>(k)];
+    }
+    e.bound_c_W = X_WS * e.bound_c_S;
+    e.bound_r = e.bound_r_S;
   }
 }
 

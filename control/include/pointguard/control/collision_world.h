@@ -134,8 +134,10 @@ class CollisionWorld {
     Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  // v_L and w_L in W, at the last UpdatePoses
     Eigen::Vector3d w_W = Eigen::Vector3d::Zero();
     Eigen::Vector3d p_WLo = Eigen::Vector3d::Zero();  // m, the link origin in W
-    Eigen::Vector3d bound_c_W = Eigen::Vector3d::Zero();  // a sphere enclosing the primitives in W
-    double bound_r = 0.0;
+    Eigen::Vector3d bound_c_S = Eigen::Vector3d::Zero();  // a sphere enclosing the primitives, in S
+    double bound_r_S = 0.0;
+    Eigen::Vector3d bound_c_W = Eigen::Vector3d::Zero();  // that sphere as of the last UpdatePoses
+    double bound_r = 0.0;                                 // (infinite after SetPrimitive until then)
   };
   // A sphere enclosing one primitive, in W: the broad phase. Its distance to another bounds
   // the primitives' from below, so a pair is skipped only where it cannot change a result.
@@ -147,13 +149,15 @@ class CollisionWorld {
   static double LowerBound(const Eigen::Vector3d& c_a, double r_a, const Eigen::Vector3d& c_b, double r_b) {
     return (c_a - c_b).norm() - r_a - r_b - 1e-9;
   }
-  // The bounds of segment e's world primitives and of the segment.
-  void UpdateBounds(Entry& e);
+  // The spheres of segment e's primitives and of the segment, from primitives_S_ (rigid motion
+  // keeps their radii, so UpdatePoses only moves their centres).
+  void ComputeBounds(Entry& e);
   int num_links_ = 0;
   std::vector<Entry> segments_;
   std::vector<Primitive> primitives_S_;  // in each segment's frame
   std::vector<Primitive> primitives_W_;  // in W
   std::vector<Bound> bounds_W_;          // one per primitive of primitives_W_
+  std::vector<double> bound_r_S_;        // their radii from primitives_S_
   std::vector<SegmentPair> pairs_;
   mutable std::vector<double> pair_bounds_;  // Evaluate's scratch: each pair's lower bound
 };
