@@ -8,6 +8,16 @@ namespace pointguard::control {
 
 using Eigen::Vector3d;
 
+bool GazeCapsule(const Vector3d& p_WC, const Vector3d& p_W_goal, double error_m, const GazeCapsuleParameters& p,
+                 Capsule& capsule) {
+  if (!(error_m > p.grasp_radius)) return false;
+  const Vector3d line = p_W_goal - p_WC;
+  const double length = line.norm();
+  if (length <= p.margin + 1e-3) return false;
+  capsule = {p_WC, p_W_goal - line * (p.margin / length), p.radius};
+  return true;
+}
+
 VirtualSegments::VirtualSegments(const RobotModel& model, CollisionWorld& world,
                                  const std::array<int, kNumHands>& hand_link,
                                  const std::array<std::span<const int>, kNumHands>& held_links) {
@@ -68,16 +78,10 @@ void VirtualSegments::UpdateGazeCapsules(CollisionWorld& world, const Vector3d* 
                                          const GazeCapsuleParameters& p, std::array<bool, kNumHands>& on) {
   for (size_t h = 0; h < kNumHands; ++h) {
     const int s = gaze_segment_[h];
-    bool enabled = p_WC != nullptr && gaze_capsules_enabled_ && has_goal[h] && error_m[h] > p.grasp_radius;
-    if (enabled) {
-      const Vector3d line = p_W_goal[h] - *p_WC;
-      const double length = line.norm();
-      if (length <= p.margin + 1e-3) enabled = false;
-      if (enabled) {
-        const Vector3d end = p_W_goal[h] - line * (p.margin / length);
-        world.SetPrimitive(s, 0, Primitive::MakeCapsule({*p_WC, end, p.radius}));
-      }
-    }
+    Capsule capsule;
+    const bool enabled = p_WC != nullptr && gaze_capsules_enabled_ && has_goal[h] &&
+                         GazeCapsule(*p_WC, p_W_goal[h], error_m[h], p, capsule);
+    if (enabled) world.SetPrimitive(s, 0, Primitive::MakeCapsule(capsule));
     world.SetEnabled(s, enabled);
     on[h] = enabled;
   }

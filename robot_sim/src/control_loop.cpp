@@ -151,20 +151,21 @@ void ControlLoop::MeasurePairs() {
 }
 
 void ControlLoop::MeasureLineOfSight(const control::StepResult& r) {
-  // The capsule the controller would place (Controller::UpdateGazeCapsules), also while the
-  // controller does not avoid it: how close the arms come to the cameras' view either way.
+  // The capsule the controller would place (control::GazeCapsule), also while the controller
+  // does not avoid it: how close the arms come to the cameras' view either way.
   const control::CollisionWorld& world = controller_.world();
   const control::ControllerConfig& config = controller_.config();
+  const control::GazeCapsuleParameters p{config.gaze_margin, config.gaze_radius, config.grasp_radius};
   const Vector3d p_WC = controller_.kinematics().PointInWorld(model_.points()[static_cast<std::size_t>(camera_point_)]);
   tick_.line_of_sight_m = kInf;
   tick_.line_of_sight_active = false;
   for (const control::Hand hand : control::kHands) {
     const auto h = static_cast<std::size_t>(hand);
-    if (!controller_.has_target(hand) || r.error_m[h] <= config.grasp_radius) continue;
-    const Vector3d line = controller_.target(hand) - p_WC;
-    if (line.norm() <= config.gaze_margin + 1e-3) continue;
-    const Vector3d end = controller_.target(hand) - line * (config.gaze_margin / line.norm());
-    const control::Primitive gaze = control::Primitive::MakeCapsule({p_WC, end, config.gaze_radius});
+    control::Capsule capsule;
+    if (!controller_.has_target(hand) || !control::GazeCapsule(p_WC, controller_.target(hand), r.error_m[h], p, capsule)) {
+      continue;
+    }
+    const control::Primitive gaze = control::Primitive::MakeCapsule(capsule);
     tick_.line_of_sight_active = true;
     for (const int s : arm_segments_) {
       tick_.line_of_sight_m = std::min(tick_.line_of_sight_m, MinDistance(world.WorldPrimitives(s), {&gaze, 1}));

@@ -19,6 +19,12 @@ struct GazeCapsuleParameters {
   double grasp_radius = 0.15;  // m, a hand closer than this to its goal turns its capsule off
 };
 
+// The gaze capsule from the camera at p_WC to a hand's goal, ending `margin` short of it; false
+// (and `capsule` untouched) when the hand is within grasp_radius (error_m) or the goal is too
+// close to the camera. The one definition the controller and the loop's line-of-sight metric use.
+bool GazeCapsule(const Eigen::Vector3d& p_WC, const Eigen::Vector3d& p_W_goal, double error_m,
+                 const GazeCapsuleParameters& p, Capsule& capsule);
+
 class VirtualSegments {
  public:
   VirtualSegments() = default;
