@@ -1,5 +1,7 @@
 #include "pointguard/robot_sim/target_motion.h"
 
+#include "pointguard/control/kinematics.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -7,6 +9,31 @@
 #include <stdexcept>
 
 namespace pointguard::robot_sim {
+
+Eigen::VectorXd GeneratePosture(const control::RobotModel& model) {
+  bool native = true;
+  for (const auto& [joint, value] : kGeneratePosture) native = native && model.FindJoint(joint) >= 0;
+  if (native) return RestWith(model, kGeneratePosture);
+  Eigen::VectorXd q = model.rest_configuration();
+  const control::KinematicsWorkspace ws(model);
+  const Eigen::Vector3d y_W = ws.X_WL(model.base_link()).linear().col(1);
+  int tilt = -1;
+  double best = 0.0;
+  for (int j = 0; j < model.num_joints(); ++j) {
+    if (model.joint(j).role != control::JointRole::kGaze || model.joint(j).type != control::JointType::kRevolute) continue;
+    const double alignment = std::abs(ws.axis_W(j).dot(y_W));
+    if (alignment > best) {
+      best = alignment;
+      tilt = j;
+    }
+  }
+  if (tilt < 0) return q;
+  // A positive turn about +y takes the forward x towards -z, down.
+  constexpr double kTiltDown = 0.35;  // rad, as kGeneratePosture
+  const control::Joint& joint = model.joint(tilt);
+  q[tilt] = std::clamp(q[tilt] + (ws.axis_W(tilt).dot(y_W) > 0.0 ? kTiltDown : -kTiltDown), joint.lower, joint.upper);
+  return q;
+}
 
 namespace {
 

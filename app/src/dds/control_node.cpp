@@ -171,7 +171,7 @@ class NodeInputs {
 
 // The generator's posture (robot_sim::kGeneratePosture over the rest configuration).
 Eigen::VectorXd InitialPosture(const control::RobotModel& model) {
-  return robot_sim::RestWith(model, robot_sim::kGeneratePosture);
+  return robot_sim::GeneratePosture(model);
 }
 
 }  // namespace

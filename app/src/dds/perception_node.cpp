@@ -67,7 +67,7 @@ class SimInTheLoop {
  private:
   // The generator's posture: what the control node starts in and holds until targets come.
   static Eigen::VectorXd InitialPosture(const control::RobotModel& model) {
-    return robot_sim::RestWith(model, robot_sim::kGeneratePosture);
+    return robot_sim::GeneratePosture(model);
   }
 
   // Takes the latest rt/joint_states; joints are matched by name, unknown names ignored.

@@ -77,7 +77,7 @@ struct SyntheticSequence::Impl {
     control::KinematicsWorkspace ws(model);
     const bool occluded = o.scenario == "occluded";
     const Eigen::VectorXd q = occluded ? robot_sim::RestWith(model, robot_sim::kOccludedPosture)
-                                       : robot_sim::RestWith(model, robot_sim::kGeneratePosture);
+                                       : robot_sim::GeneratePosture(model);
     control::ForwardKinematics(model, q, ws);
     rig = robot_sim::HumanoidHeadRig(o.width_px, o.height_px, o.rate_hz, model, ws);
     if (!o.rig_dir.empty()) rig = MountedRig(o.rig_dir, rig);

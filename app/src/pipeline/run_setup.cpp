@@ -25,7 +25,7 @@ std::string ReadText(const std::string& path) {
 }  // namespace
 
 Eigen::VectorXd InitialPosture(const control::RobotModel& model) {
-  return robot_sim::RestWith(model, robot_sim::kGeneratePosture);
+  return robot_sim::GeneratePosture(model);
 }
 
 control::RobotModel LoadModel(const std::string& path) {

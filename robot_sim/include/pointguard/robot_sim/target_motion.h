@@ -43,6 +43,12 @@ Eigen::VectorXd RestWith(const control::RobotModel& model,
   return q;
 }
 
+// The posture while a dataset is generated or the loop runs, for any model: kGeneratePosture
+// where the model has its joints (the native humanoid), otherwise the rest configuration with
+// the gaze joint whose axis is closest to B's y tilted 0.35 rad down (clamped into its limits);
+// the rest configuration without gaze joints.
+Eigen::VectorXd GeneratePosture(const control::RobotModel& model);
+
 class TargetMotion {
  public:
   static const std::vector<std::string>& Names();
