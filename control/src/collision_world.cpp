@@ -20,7 +20,6 @@ CollisionWorld::CollisionWorld(const RobotModel& model, int extra_segments, int 
   bounds_W_.reserve(primitives_S_.capacity());
   bound_r_S_.reserve(primitives_S_.capacity());
   pairs_.reserve(model.collision_pairs().size() + static_cast<size_t>(extra_pairs));
-  pair_bounds_.reserve(pairs_.capacity());
   for (const Segment& s : model.segments()) {
     segments_.push_back({s.name, s.link, static_cast<int>(primitives_S_.size()),
                          static_cast<int>(s.primitives.size()), true, Eigen::Isometry3d::Identity()});
@@ -95,7 +94,6 @@ void CollisionWorld::AddPair(int a, int b) {
     throw std::runtime_error("collision world: no room reserved for another pair; raise extra_pairs");
   }
   pairs_.push_back({a, b});
-  pair_bounds_.resize(pairs_.size());
 }
 
 int CollisionWorld::FindSegment(std::string_view name) const {
@@ -247,17 +245,14 @@ void CollisionWorld::Evaluate(std::span<const SegmentPair> pairs, double thresho
   // are exact. Pass 2 finds the closest pair exactly among the rest, skipping a pair whose
   // bound is no less than the best distance so far.
   const double cut = std::max(threshold, primitive_threshold);
-  const bool own = pairs.data() == pairs_.data();
   size_t closest_index = 0;  // list order breaks ties between equal distances, as one pass would
   for (size_t i = 0; i < pairs.size(); ++i) {
     const SegmentPair& pair = pairs[i];
     const Entry& ea = segments_[static_cast<size_t>(pair.a)];
     const Entry& eb = segments_[static_cast<size_t>(pair.b)];
-    const double bound = LowerBound(ea.bound_c_W, ea.bound_r, eb.bound_c_W, eb.bound_r);
-    if (own) pair_bounds_[i] = bound;
     if (!ea.enabled || !eb.enabled) continue;
     ++report.num_evaluated;
-    if (!(bound < cut)) continue;
+    if (!(LowerBound(ea.bound_c_W, ea.bound_r, eb.bound_c_W, eb.bound_r) < cut)) continue;
     const SegmentDistance d = Distance(pair.a, pair.b);
     if (d.distance < report.closest.distance) {
       report.closest = d;
@@ -277,7 +272,7 @@ void CollisionWorld::Evaluate(std::span<const SegmentPair> pairs, double thresho
     const Entry& ea = segments_[static_cast<size_t>(pair.a)];
     const Entry& eb = segments_[static_cast<size_t>(pair.b)];
     if (!ea.enabled || !eb.enabled) continue;
-    const double bound = own ? pair_bounds_[i] : LowerBound(ea.bound_c_W, ea.bound_r, eb.bound_c_W, eb.bound_r);
+    const double bound = LowerBound(ea.bound_c_W, ea.bound_r, eb.bound_c_W, eb.bound_r);
     const double best = report.closest.distance;
     if (bound < cut || bound > best || (bound == best && i > closest_index)) continue;
     const SegmentDistance d = Distance(pair.a, pair.b);

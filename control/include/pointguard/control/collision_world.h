@@ -159,7 +159,6 @@ class CollisionWorld {
   std::vector<Bound> bounds_W_;          // one per primitive of primitives_W_
   std::vector<double> bound_r_S_;        // their radii from primitives_S_
   std::vector<SegmentPair> pairs_;
-  mutable std::vector<double> pair_bounds_;  // Evaluate's scratch: each pair's lower bound
 };
 
 }  // namespace pointguard::control
