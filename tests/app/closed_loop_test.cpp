@@ -13,25 +13,33 @@ namespace {
 
 using Eigen::Vector3d;
 
-TEST(ClosedLoop, TheGoalFollowsTheTracksPredictionAtEveryTickUntilTheHorizon) {
-  const control::RobotModel model =
-      robot_sim::LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
-  const control::ControllerConfig config = control::ControllerConfig::FromModel(model);
-  perception::TrackerSettings tracking;
-  tracking.max_coast_sigma_m = 1e9;  // the time bounds alone (the sigma bound: below)
-  ClosedLoop loop(model, config, tracking, LostTargetPolicy::kHoldLast, model.rest_configuration(), false, std::nullopt);
+control::RobotModel Humanoid() {
+  return robot_sim::LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
+}
 
-  const Vector3d p0(0.30, -0.20, 0.90), v(0.0, 0.10, -0.05);  // m, m/s, in F = W
+// A frame that sights the right hand's target at p [m], moving at v [m/s], at t = 0, sigma 1 mm.
+TargetHandoff SightedRightTarget(const Vector3d& p, const Vector3d& v) {
   TargetHandoff handoff;
   handoff.has_track[0] = true;
   perception::TargetTrack& track = handoff.tracks[0];
   track.initialized = true;
   track.visible = true;
   track.t_ns = 0;
-  track.x << p0, v;
+  track.x << p, v;
   track.P.setIdentity();
   track.P *= 1e-6;
-  loop.Deliver(handoff, 0);
+  return handoff;
+}
+
+TEST(ClosedLoop, TheGoalFollowsTheTracksPredictionAtEveryTickUntilTheHorizon) {
+  const control::RobotModel model = Humanoid();
+  const control::ControllerConfig config = control::ControllerConfig::FromModel(model);
+  perception::TrackerSettings tracking;
+  tracking.max_coast_sigma_m = 1e9;  // the time bounds alone (the sigma bound: below)
+  ClosedLoop loop(model, config, tracking, LostTargetPolicy::kHoldLast, model.rest_configuration(), false, std::nullopt);
+
+  const Vector3d p0(0.30, -0.20, 0.90), v(0.0, 0.10, -0.05);  // m, m/s, in F = W
+  loop.Deliver(SightedRightTarget(p0, v), 0);
 
   const std::int64_t dt_ns = 5'000'000;
   const auto horizon_ns = static_cast<std::int64_t>(tracking.max_extrapolation_s * 1e9);
@@ -56,20 +64,12 @@ TEST(ClosedLoop, TheGoalFollowsTheTracksPredictionAtEveryTickUntilTheHorizon) {
 // An unseen target's prediction reaches the controller only while its position sigma is within
 // the tracker's max_coast_sigma_m; past it the controller sees the target lost and holds.
 TEST(ClosedLoop, ATargetWhosePredictionIsNoLongerTrustedIsHandedOnAsLost) {
-  const control::RobotModel model =
-      robot_sim::LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
+  const control::RobotModel model = Humanoid();
   const control::ControllerConfig config = control::ControllerConfig::FromModel(model);
   const perception::TrackerSettings tracking;  // the default bound
   ClosedLoop loop(model, config, tracking, LostTargetPolicy::kHoldLast, model.rest_configuration(), false, std::nullopt);
-  TargetHandoff handoff;
-  handoff.has_track[0] = true;
+  TargetHandoff handoff = SightedRightTarget(Vector3d(0.30, -0.20, 0.90), Vector3d(0.0, 0.10, -0.05));
   perception::TargetTrack& track = handoff.tracks[0];
-  track.initialized = true;
-  track.visible = true;
-  track.t_ns = 0;
-  track.x << 0.30, -0.20, 0.90, 0.0, 0.10, -0.05;
-  track.P.setIdentity();
-  track.P *= 1e-6;
   loop.Deliver(handoff, 0);
   // Sighted in the latest frame, it only ages between frames (latency): never lost early.
   for (std::int64_t tick = 1; tick <= 100; ++tick) {

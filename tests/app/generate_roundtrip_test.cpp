@@ -2,19 +2,15 @@
 // EurocReader with the very images, timestamps and ground truth that were rendered, and the
 // same options give the same bytes.
 #include <gtest/gtest.h>
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
-#include <thread>
 
 #include <filesystem>
 #include <fstream>
 
 #include "pointguard/app/generate/dataset_generator.h"
 #include "pointguard/datasets/euroc_dataset.h"
+#include "support/child_process.h"
 
 namespace pointguard::datasets {
 namespace {
@@ -151,26 +147,14 @@ TEST(Generate, BadOptionsNameTheOption) {
 // corners.csv: now it ends after a whole frame, and the dataset reads back.
 TEST(GenerateRoundTrip, SigintLeavesWholeFramesThatReadBack) {
   const fs::path out = FreshDir("sigint");
-  const std::string binary = std::string(POINTGUARD_BINARY_DIR) + "/bin/pointguard";
-  ASSERT_TRUE(fs::exists(binary)) << binary;
-  const pid_t child = fork();
+  ASSERT_TRUE(fs::exists(pointguard::testing::PointguardBinary())) << pointguard::testing::PointguardBinary();
+  const pid_t child = pointguard::testing::SpawnPointguard(
+      {"generate", "static", "--duration", "600", "--width", "160", "--height", "120", "--out", out.string()}, true);
   ASSERT_GE(child, 0);
-  if (child == 0) {
-    const int devnull = ::open("/dev/null", O_WRONLY);
-    dup2(devnull, STDOUT_FILENO);
-    dup2(devnull, STDERR_FILENO);
-    execl(binary.c_str(), binary.c_str(), "generate", "static", "--duration", "600", "--width", "160", "--height",
-          "120", "--out", out.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  const fs::path cam0 = out / "mav0" / "cam0" / "data.csv";
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (std::chrono::steady_clock::now() < deadline && !(fs::exists(cam0) && fs::file_size(cam0) > 200)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  kill(child, SIGINT);
+  pointguard::testing::WaitForFileLargerThan(out / "mav0" / "cam0" / "data.csv", 200, std::chrono::seconds(60),
+                                             std::chrono::milliseconds(20));
   int status = 0;
-  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(pointguard::testing::InterruptAndWait(child, status));
   ASSERT_TRUE(WIFEXITED(status)) << "generate must stop cleanly, not die of the signal";
   EXPECT_EQ(WEXITSTATUS(status), 0);
   EurocReader reader(out);

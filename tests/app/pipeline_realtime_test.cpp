@@ -2,10 +2,6 @@
 // real-time run from its recorded target stream.
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -19,6 +15,7 @@
 #include "pointguard/app/record/csv_reader.h"
 #include "pointguard/app/record/replay.h"
 #include "pointguard/app/record/summary.h"
+#include "support/child_process.h"
 #include "support/scratch_dir.h"
 
 namespace pointguard::app {
@@ -55,28 +52,17 @@ TEST(PipelineRealtime, SimRunsAt200HzAndReplaysBitForBitFromItsInputs) {
 // The CLI as a child process, stopped by SIGINT after a second of real time.
 TEST(PipelineRealtime, SigintMidRunLeavesValidOutputs) {
   pointguard::testing::ScratchDir dir;
-  const std::string binary = std::string(POINTGUARD_BINARY_DIR) + "/bin/pointguard";
-  ASSERT_TRUE(fs::exists(binary)) << binary;
+  ASSERT_TRUE(fs::exists(pointguard::testing::PointguardBinary())) << pointguard::testing::PointguardBinary();
   const std::string out = dir.File("run");
-  const pid_t child = fork();
+  const pid_t child = pointguard::testing::SpawnPointguard(
+      {"run", "--sim", "static", "--realtime", "--no-dds", "--duration", "60", "--no-plots", "--out", out}, false);
   ASSERT_GE(child, 0);
-  if (child == 0) {
-    const int devnull = ::open("/dev/null", O_WRONLY);
-    dup2(devnull, STDOUT_FILENO);
-    execl(binary.c_str(), binary.c_str(), "run", "--sim", "static", "--realtime", "--no-dds", "--duration", "60",
-          "--no-plots", "--out", out.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
   // Wait until the run is under way (its log has rows), then interrupt it.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (std::chrono::steady_clock::now() < deadline &&
-         !(fs::exists(out + "/log.csv") && fs::file_size(out + "/log.csv") > 50'000)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
+  pointguard::testing::WaitForFileLargerThan(out + "/log.csv", 50'000, std::chrono::seconds(30),
+                                             std::chrono::milliseconds(100));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  kill(child, SIGINT);
   int status = 0;
-  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(pointguard::testing::InterruptAndWait(child, status));
   ASSERT_TRUE(WIFEXITED(status)) << "the run must stop cleanly, not die of the signal";
   EXPECT_EQ(WEXITSTATUS(status), 0);
   const nlohmann::json s = ReadJsonFile(out + "/summary.json");
@@ -94,27 +80,15 @@ TEST(PipelineRealtime, SigintMidRunLeavesValidOutputs) {
 TEST(PipelineRealtime, LockstepRunStoppedBySigintReplaysTheTicksItMade) {
   ASSERT_TRUE(kRunReplay);
   pointguard::testing::ScratchDir dir;
-  const std::string binary = std::string(POINTGUARD_BINARY_DIR) + "/bin/pointguard";
-  ASSERT_TRUE(fs::exists(binary)) << binary;
+  ASSERT_TRUE(fs::exists(pointguard::testing::PointguardBinary())) << pointguard::testing::PointguardBinary();
   const std::string out = dir.File("run");
-  const pid_t child = fork();
+  const pid_t child = pointguard::testing::SpawnPointguard(
+      {"run", "--sim", "static", "--no-dds", "--duration", "600", "--no-plots", "--no-video", "--out", out}, true);
   ASSERT_GE(child, 0);
-  if (child == 0) {
-    const int devnull = ::open("/dev/null", O_WRONLY);
-    dup2(devnull, STDOUT_FILENO);
-    dup2(devnull, STDERR_FILENO);
-    execl(binary.c_str(), binary.c_str(), "run", "--sim", "static", "--no-dds", "--duration", "600", "--no-plots",
-          "--no-video", "--out", out.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (std::chrono::steady_clock::now() < deadline &&
-         !(fs::exists(out + "/log.csv") && fs::file_size(out + "/log.csv") > 100'000)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  kill(child, SIGINT);
+  pointguard::testing::WaitForFileLargerThan(out + "/log.csv", 100'000, std::chrono::seconds(60),
+                                             std::chrono::milliseconds(50));
   int status = 0;
-  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(pointguard::testing::InterruptAndWait(child, status));
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);
   const nlohmann::json s = ReadJsonFile(out + "/summary.json");
