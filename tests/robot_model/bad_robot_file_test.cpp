@@ -113,6 +113,14 @@ TEST(BadRobotFile, SyntaxTypeAndMissingFields) {
   ExpectError(dir / "absent.yaml", {"absent.yaml", "cannot open"});
 }
 
+TEST(BadRobotFile, RestJointsNamesFieldAndValue) {
+  pointguard::testing::ScratchDir dir;
+  ExpectError(Variant(dir, "arm_left_2_joint: 0.4", "arm_left_22_joint: 0.4"), {"robot.yaml:", "rest_joints.arm_left_22_joint", "'arm_left_22_joint'"});
+  ExpectError(Variant(dir, "arm_left_2_joint: 0.4", "arm_left_2_joint: open"), {"robot.yaml:", "rest_joints.arm_left_2_joint", "'open'"});
+  ExpectError(Variant(dir, "rest_joints: {arm_left_2_joint: 0.4, arm_right_2_joint: -0.4}", "rest_joints: [0.4]"),
+              {"robot.yaml:", "rest_joints", "expected a map"});
+}
+
 TEST(BadRobotFile, NotAUrdf) {
   pointguard::testing::ScratchDir dir;
   dir.Write("broken.urdf", "<robot name='x'><link name='a'/><joint name='j' type='revolute'></robot>");
