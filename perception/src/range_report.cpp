@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "pointguard/datasets/euroc_dataset.h"
 
@@ -174,11 +175,17 @@ void PrintRangeReport(const RangeReport& report, std::ostream& out) {
       auto pct = [&](std::size_t n, std::size_t of) {
         return of > 0 ? 100.0 * static_cast<double>(n) / static_cast<double>(of) : 0.0;
       };
-      std::snprintf(line, sizeof line,
-                    "| %.2f | %zu | %.1f | %zu | %.0f %% | %.0f %% | %.0f %% | %zu/%zu | %.3f %% | %.3f %% | %.3f %% |\n",
+      // An error over no detections is not 0: it is absent.
+      auto rel = [](std::size_t n, double rmse) {
+        char cell[32];
+        if (n == 0) return std::string("-");
+        std::snprintf(cell, sizeof cell, "%.3f %%", 100 * rmse);
+        return std::string(cell);
+      };
+      std::snprintf(line, sizeof line, "| %.2f | %zu | %.1f | %zu | %.0f %% | %.0f %% | %.0f %% | %zu/%zu | %s | %s | %s |\n",
                     band.depth_m, i, t.tag_px, t.frames, pct(t.plain_d2, t.frames), pct(t.plain_d1, t.frames),
-                    pct(t.ours, t.frames), t.ours_where_d1, t.plain_d1, 100 * t.d2_rel_rmse, 100 * t.d1_rel_rmse,
-                    100 * t.ours_rel_rmse);
+                    pct(t.ours, t.frames), t.ours_where_d1, t.plain_d1, rel(t.plain_d2, t.d2_rel_rmse).c_str(),
+                    rel(t.plain_d1, t.d1_rel_rmse).c_str(), rel(t.ours, t.ours_rel_rmse).c_str());
       out << line;
     }
   }

@@ -56,6 +56,13 @@ void ValidateStereoTagDetectorSettings(const StereoTagDetectorSettings& s) {
   if (!(s.min_depth_m >= 0)) fail("min_depth_m", s.min_depth_m, "must be >= 0");
   if (!(s.max_depth_m > s.min_depth_m)) fail("max_depth_m", s.max_depth_m, "must be above min_depth_m");
   if (!(s.max_fit_rms_px > 0)) fail("max_fit_rms_px", s.max_fit_rms_px, "must be > 0");
+  const TagTemplateSettings& t = s.template_fit;
+  if (!(t.min_cell_px > 0)) fail("template_fit.min_cell_px", t.min_cell_px, "must be > 0");
+  if (!(t.max_cell_px >= t.min_cell_px)) fail("template_fit.max_cell_px", t.max_cell_px, "must be >= min_cell_px");
+  if (!(t.margin_cells >= 0 && t.margin_cells <= 1)) fail("template_fit.margin_cells", t.margin_cells, "must be in [0, 1]");
+  if (t.passes < 1 || t.passes > 10) fail("template_fit.passes", t.passes, "must be in 1..10");
+  if (t.max_iterations < 1 || t.max_iterations > 1000) fail("template_fit.max_iterations", t.max_iterations, "must be in 1..1000");
+  if (!(t.max_shift_px > 0)) fail("template_fit.max_shift_px", t.max_shift_px, "must be > 0");
 }
 
 const TagSighting* StereoDetection::Find(int id) const {
@@ -96,6 +103,9 @@ StereoTagDetector::StereoTagDetector(const calibration::StereoRig& rig,
   const calibration::TagFamily family(targets_.tag_family);
   cells_across_border_ = family.width_at_border();
   cells_total_ = family.total_width();
+  for (const datasets::TargetSpec& target : targets_.targets) {
+    templates_.emplace_back(target.id, TagTemplate(family.Bitmap(target.id), cells_across_border_));
+  }
   X_C0C1_ = rig_.X_C0C1();
   X_C1C0_ = X_C0C1_.inverse();
   E_ = Hat(X_C1C0_.translation()) * X_C1C0_.linear();
@@ -150,9 +160,12 @@ void StereoTagDetector::DetectEye(int eye, const cv::Mat& image, std::span<const
       ++result.weak_detections;
       return;
     }
-    const RefinedCorners refined = RefineTagCorners(image, undistorted_[static_cast<std::size_t>(eye)],
-                                                    det.corners_px, cells_across_border_,
-                                                    settings_.refinement);
+    UndistortedPixelMap& map = undistorted_[static_cast<std::size_t>(eye)];
+    const RefinedCorners refined = SmallTag(det.corners_px)
+                                       ? FitTagTemplate(image, map, det.corners_px, Template(det.id),
+                                                        settings_.template_fit)
+                                       : RefineTagCorners(image, map, det.corners_px, cells_across_border_,
+                                                          settings_.refinement);
     const EyeDetection found{det.id, refined.px, refined.xy, refined.refined_edges, refined.edge_rms};
     // Overlapping windows can find the same tag twice, once with a worse quad (a window's
     // edge cuts its neighbourhood): keep the one whose edges refined, and fitted best.
@@ -174,6 +187,20 @@ void StereoTagDetector::DetectEye(int eye, const cv::Mat& image, std::span<const
       for (const calibration::TagDetection& det : detector_.Detect(image, window.rect, decimate)) accept(det);
     }
   }
+}
+
+bool StereoTagDetector::SmallTag(const Corners2d& corners_px) const {
+  if (!settings_.refinement.enabled || !settings_.template_fit.enabled) return false;
+  double perimeter = 0;
+  for (int k = 0; k < 4; ++k) perimeter += (corners_px[(k + 1) % 4] - corners_px[k]).norm();
+  return perimeter / 4 / cells_across_border_ < settings_.template_fit.max_cell_px;
+}
+
+const TagTemplate& StereoTagDetector::Template(int id) const {
+  for (const auto& [target_id, tag] : templates_) {
+    if (target_id == id) return tag;
+  }
+  throw std::logic_error("no tag template for id " + std::to_string(id));  // accept() checks the id
 }
 
 double StereoTagDetector::EpipolarErrorPx(const Corners2d& xy0, const Corners2d& xy1) const {

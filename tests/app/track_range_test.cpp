@@ -34,9 +34,7 @@ std::filesystem::path StepAway(const std::filesystem::path& dir) {
   return dir;
 }
 
-constexpr double kAccuracyLimitPx = 14;  // tag width in cam0 [px]
-
-TEST(TrackRange, StepAwayToThreeMetresAsDetectedAsLibapriltagAtFullResolutionAndAccurateTo14Px) {
+TEST(TrackRange, StepAwayToThreeMetresAsDetectedAsLibapriltagAtFullResolutionAndAccurateInEveryBand) {
   pointguard::testing::ScratchDir dir;
   const auto dataset = StepAway(dir / "step_away");
   const RangeReport report = MeasureRange(dataset);
@@ -51,9 +49,9 @@ TEST(TrackRange, StepAwayToThreeMetresAsDetectedAsLibapriltagAtFullResolutionAnd
       const BandTarget& t = band.targets[i];
       d1 += t.plain_d1;
       ours_where_d1 += t.ours_where_d1;
-      // <= 0.2 % of depth holds down to the accuracy limit of docs/perception.md, 14 px across
-      // the tag (2.25 m here); under it (2.5 m to 3 m, 13 to 11 px) it does not yet: 0.4-1.2 %.
-      if (t.ours > 0 && t.tag_px >= kAccuracyLimitPx) {
+      // <= 0.2 % of depth in every band out to 3 m (11 px across the tag), where the tags'
+      // whole patterns are fitted (tag_template_fit.h).
+      if (t.ours > 0) {
         EXPECT_LE(t.ours_rel_rmse, 0.002) << "target " << i << " at " << band.depth_m << " m\n" << table.str();
       }
     }

@@ -17,6 +17,7 @@
 #include "pointguard/datasets/euroc_dataset.h"
 #include "pointguard/perception/corner_refinement.h"
 #include "pointguard/perception/tag_pose.h"
+#include "pointguard/perception/tag_template_fit.h"
 
 namespace pointguard::perception {
 
@@ -24,7 +25,8 @@ struct StereoTagDetectorSettings {
   // libapriltag's settings; the family always comes from targets0 (the `family` here is
   // overwritten).
   calibration::AprilTagDetectorSettings detector;
-  CornerRefinementSettings refinement;
+  CornerRefinementSettings refinement;  // tags with cells of template_fit.max_cell_px and more
+  TagTemplateSettings template_fit;      // smaller tags: their whole decoded pattern is fitted
   StereoTagFitSettings fit;
   double min_decision_margin = 20;    // weaker decodes are dropped [grey levels]
   int max_hamming = 1;                // decodes with more corrected bits are dropped
@@ -122,6 +124,10 @@ class StereoTagDetector {
   void DetectEye(int eye, const cv::Mat& image, std::span<const SearchWindow> windows, bool full,
                  std::vector<EyeDetection>& out, StereoDetection& result);
   void Match(StereoDetection& result) const;
+  // Whether a detection is refined by its template (cells under template_fit.max_cell_px);
+  // `refinement.enabled` false keeps the detector's corners for every size.
+  bool SmallTag(const Corners2d& corners_px) const;
+  const TagTemplate& Template(int id) const;  // id is a target's
   double EpipolarErrorPx(const Corners2d& xy0, const Corners2d& xy1) const;
 
   calibration::StereoRig rig_;
@@ -134,6 +140,7 @@ class StereoTagDetector {
   Eigen::Isometry3d X_C0C1_, X_C1C0_;
   Eigen::Matrix3d E_;  // essential matrix: xy1^T E xy0 = 0
   int cells_across_border_ = 8, cells_total_ = 10;
+  std::vector<std::pair<int, TagTemplate>> templates_;  // per target id, its bitmap
   std::array<std::vector<EyeDetection>, 2> eyes_;
 };
 
