@@ -332,9 +332,12 @@ RefinedCorners FitTagTemplate(const cv::Mat& grey, UndistortedPixelMap& map, con
   samples.reserve(static_cast<std::size_t>(std::pow(tag.cells() * cell_px + 4, 2)));
   double cost = 0;
   const std::size_t min_samples = static_cast<std::size_t>(2 * kParams);
+  const auto max_samples = static_cast<std::size_t>(4 * std::pow(tag.cells() * cell_px + 4, 2));
   for (int pass = 0; pass < settings.passes; ++pass) {
     SelectSamples(grey, map, Homography(p), centre, scale, tag.cells(), settings.margin_cells, samples);
-    if (samples.size() < min_samples) return result;
+    // A degenerate start (corners nearly collinear) can map the bitmap over much of the image:
+    // no tag of this size covers more than four times its own area.
+    if (samples.size() < min_samples || samples.size() > max_samples) return result;
     if (pass == 0 && !InitialPhotometry(samples, tag, p)) return result;
     if (!Solve(samples, tag, settings.max_iterations, p, cost)) return result;
   }
