@@ -3,7 +3,7 @@
 pkg_check_modules(urdfdom REQUIRED IMPORTED_TARGET urdfdom)
 file(GLOB POINTGUARD_VIEW_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 pointguard_add_gtest(view_tests SOURCES ${POINTGUARD_VIEW_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/thread_allocations.cpp
-  LIBS pointguard::app PkgConfig::urdfdom)
+  LIBS pointguard::app PkgConfig::urdfdom PCH <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp> <nlohmann/json.hpp>)
 
 # view.html of runs, opened by Debian's Chromium (tools/debian-packages.txt). Each run, its page
 # and the browser check are ctest fixtures, so a page is written before a browser opens it.
@@ -18,8 +18,10 @@ function(pointguard_view_browser_test name run_dir)
            COMMAND ${POINTGUARD_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/view_browser_test.mjs --chromium ${POINTGUARD_CHROMIUM}
                    --run ${run_dir} --max-load-ms ${ARG_MAX_LOAD_MS} --screenshot ${run_dir}/screenshot.png)
   set_tests_properties(view.${name}_run PROPERTIES FIXTURES_SETUP view_${name}_run ENVIRONMENT "${POINTGUARD_TEST_ENV}")
+  # The page resolves the run's model file as the run did: the same environment, wherever the
+  # build tree is (it need not sit inside the source tree).
   set_tests_properties(view.${name}_page PROPERTIES FIXTURES_REQUIRED view_${name}_run FIXTURES_SETUP view_${name}_page
-                       PASS_REGULAR_EXPRESSION "view.html")
+                       PASS_REGULAR_EXPRESSION "view.html" ENVIRONMENT "${POINTGUARD_TEST_ENV}")
   set_tests_properties(view.${name}_browser PROPERTIES FIXTURES_REQUIRED view_${name}_page TIMEOUT 300
                        PASS_REGULAR_EXPRESSION "[1-9][0-9]* passed, 0 failed")
 endfunction()
