@@ -58,16 +58,33 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(libdeflate REQUIRED IMPORTED_TARGET libdeflate)  # datasets/: the PNG fast path
 
-# pointguard_add_library(FOLDER DEPENDS a b ... [DEFINITIONS X=1 ...]): the library of one top-level folder,
+# Precompiled headers: most translation units parse the same third-party headers (Eigen, OpenCV,
+# nlohmann/json, GoogleTest), which is about half of their compile time. Each target with several
+# sources precompiles the standard set below plus what it names, once. OFF builds every file
+# from its own includes alone (the way to check that a file includes what it uses).
+option(POINTGUARD_PCH "Precompile the common third-party headers per target" ON)
+set(POINTGUARD_PCH_STD <algorithm> <array> <filesystem> <functional> <memory> <optional> <span>
+    <sstream> <stdexcept> <string> <string_view> <vector>)
+# pointguard_precompile_headers(TARGET <header> ...)
+function(pointguard_precompile_headers target)
+  if(POINTGUARD_PCH)
+    target_precompile_headers(${target} PRIVATE ${POINTGUARD_PCH_STD} ${ARGN})
+  endif()
+endfunction()
+
+# pointguard_add_library(FOLDER DEPENDS a b ... [DEFINITIONS X=1 ...] [PCH <h> ...]): the library of one top-level folder,
 # pointguard::FOLDER, from FOLDER/src/**.cpp with public headers in FOLDER/include/.
 # A folder with no sources yet is an interface target, so dependents configure already.
 function(pointguard_add_library folder)
-  cmake_parse_arguments(ARG "" "" "DEPENDS;DEFINITIONS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "DEPENDS;DEFINITIONS;PCH" ${ARGN})
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${folder}/src/*.cpp)
   if(sources)
     add_library(pointguard_${folder} STATIC ${sources})
     set(scope PUBLIC)
     target_link_libraries(pointguard_${folder} PRIVATE pointguard::warnings)
+    if(ARG_PCH)
+      pointguard_precompile_headers(pointguard_${folder} ${ARG_PCH})
+    endif()
   else()
     add_library(pointguard_${folder} INTERFACE)
     set(scope INTERFACE)

@@ -17,6 +17,7 @@ target_include_directories(pointguard_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(pointguard_app
   PUBLIC pointguard::runtime CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE pointguard::warnings PkgConfig::libdeflate)  # libdeflate: the plots' PNG encoder
+pointguard_precompile_headers(pointguard_app <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp> <nlohmann/json.hpp>)
 foreach(lib control calibration datasets perception robot_sim robot_model)
   if(TARGET pointguard::${lib})
     target_link_libraries(pointguard_app PUBLIC pointguard::${lib})
@@ -36,3 +37,4 @@ target_compile_definitions(pointguard PRIVATE
   POINTGUARD_VERSION="${PROJECT_VERSION}"
   POINTGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(pointguard PRIVATE pointguard::app pointguard::warnings)
+pointguard_precompile_headers(pointguard <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp> <nlohmann/json.hpp> <CLI/CLI.hpp>)

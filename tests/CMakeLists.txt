@@ -10,17 +10,29 @@ set(POINTGUARD_TEST_ENV
   "CYCLONEDDS_URI=${POINTGUARD_DDS_LOOPBACK_URI}"
   "POINTGUARD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
-# pointguard_add_gtest(NAME SOURCES a.cpp b.cpp LIBS pointguard::control [LABELS x] [ALLOCATION_COUNTER])
+# pointguard_add_gtest(NAME SOURCES a.cpp b.cpp LIBS pointguard::control [LABELS x] [ALLOCATION_COUNTER]
+#                     [PCH <header> ...])
 # One ctest entry per TEST(); binaries land in build/bin/tests. ALLOCATION_COUNTER compiles in
-# support/allocation_counter.cpp (it interposes malloc for the whole binary).
+# support/allocation_counter.cpp (it interposes malloc for the whole binary). GoogleTest is
+# precompiled with the standard set, and the PCH headers (e.g. <Eigen/Core>) with them.
 function(pointguard_add_gtest name)
-  cmake_parse_arguments(ARG "ALLOCATION_COUNTER" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "ALLOCATION_COUNTER" "" "SOURCES;LIBS;LABELS;PCH" ${ARGN})
   if(ARG_ALLOCATION_COUNTER)
     list(APPEND ARG_SOURCES ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main pointguard::warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # "support/scratch_dir.h"
+  list(LENGTH ARG_SOURCES n_sources)
+  if(n_sources GREATER 2)
+    pointguard_precompile_headers(${name} <gtest/gtest.h> ${ARG_PCH})
+    # Through a PCH, GCC 12 reports its known false positives in std::string's inlined copies
+    # (`std::string(dir) + "/file"` at -O2) as if they were the test's code. The libraries keep
+    # both warnings; ASan checks the tests' bounds at run time (make asan).
+    if(POINTGUARD_PCH AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      target_compile_options(${name} PRIVATE -Wno-array-bounds -Wno-stringop-overflow -Wno-stringop-overread)
+    endif()
+  endif()
   target_compile_definitions(${name} PRIVATE
     POINTGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     POINTGUARD_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -13,3 +13,4 @@ target_include_directories(pointguard_robot_model PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(pointguard_robot_model
   PUBLIC pointguard::control urdfdom::urdfdom_model
   PRIVATE pointguard::warnings yaml-cpp tinyxml2::tinyxml2 assimp::assimp Qhull::qhull_r)
+pointguard_precompile_headers(pointguard_robot_model <Eigen/Core> <Eigen/Geometry> <yaml-cpp/yaml.h>)

@@ -2,7 +2,8 @@
 # (perception on robot_sim's rendered images, generate's round trips): one binary.
 file(GLOB POINTGUARD_APP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 if(POINTGUARD_APP_TESTS)
-  pointguard_add_gtest(app_tests SOURCES ${POINTGUARD_APP_TESTS} LIBS pointguard::app GTest::gmock ALLOCATION_COUNTER)
+  pointguard_add_gtest(app_tests SOURCES ${POINTGUARD_APP_TESTS} LIBS pointguard::app GTest::gmock ALLOCATION_COUNTER
+                       PCH <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp> <nlohmann/json.hpp>)
 endif()
 add_subdirectory(view)  # the viewer: visualisation topics, URDF, view.html in a browser
 

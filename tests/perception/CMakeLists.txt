@@ -1,7 +1,7 @@
 # Unit, property and golden tests of perception/: every *_test.cpp here goes into one binary.
 file(GLOB POINTGUARD_PERCEPTION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 if(POINTGUARD_PERCEPTION_TESTS)
-  pointguard_add_gtest(perception_tests SOURCES ${POINTGUARD_PERCEPTION_TESTS} LIBS pointguard::perception GTest::gmock)
+  pointguard_add_gtest(perception_tests SOURCES ${POINTGUARD_PERCEPTION_TESTS} LIBS pointguard::perception GTest::gmock PCH <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp>)
 endif()
 
 # The `detect` command prints one JSON line per image with the tags it found.

@@ -1,7 +1,7 @@
 # pointguard::robot_model: robot files, URDF/SRDF import, capsule fits, the collision matrix.
 # Links only the model library and its dependencies (no OpenCV, no renderer).
 file(GLOB POINTGUARD_ROBOT_MODEL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-pointguard_add_gtest(robot_model_tests SOURCES ${POINTGUARD_ROBOT_MODEL_TESTS} LIBS pointguard::robot_model ALLOCATION_COUNTER)
+pointguard_add_gtest(robot_model_tests SOURCES ${POINTGUARD_ROBOT_MODEL_TESTS} LIBS pointguard::robot_model ALLOCATION_COUNTER PCH <Eigen/Core> <Eigen/Geometry>)
 
 # `pointguard model check` on TALOS and on the native humanoid, and a bad robot file (exit 1).
 pointguard_add_cli_test(model_check_talos COMMAND model check --model ${PROJECT_SOURCE_DIR}/robot_sim/robots/talos/talos.yaml

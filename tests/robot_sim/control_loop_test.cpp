@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
-#include <string>
 
 #include "pointguard/robot_sim/control_loop.h"
 #include "pointguard/robot_sim/robot_model_file.h"
@@ -18,7 +18,7 @@ using Eigen::Vector3d;
 
 const control::RobotModel& Humanoid() {
   static const control::RobotModel model =
-      LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
+      LoadRobotModel(std::filesystem::path(POINTGUARD_SOURCE_DIR) / "robot_sim" / "models" / "humanoid.yaml");
   return model;
 }
 
