@@ -206,11 +206,16 @@ class Browser {
       setTimeout(() => { if (this.pending.delete(id)) reject(new Error(`${method}: no answer in 60 s`)); }, 60000);
     });
   }
-  // Ends our own child (by its handle) and waits until it has exited.
+  // Ends our own child and waits until it has exited. Browser.close first: Chromium then ends
+  // its own helper processes and stops writing its profile (after a bare SIGKILL they could
+  // still write there while the profile was being removed); SIGKILL by handle if it hangs.
   async close() {
+    if (this.process.exitCode !== null || this.process.signalCode !== null) return;
     const exited = new Promise((ok) => this.process.once('exit', ok));
-    if (this.process.exitCode === null && this.process.signalCode === null) this.process.kill('SIGKILL');
+    this.send('Browser.close').catch(() => {});
+    const timer = setTimeout(() => this.process.kill('SIGKILL'), 5000);
     await exited;
+    clearTimeout(timer);
   }
 }
 
@@ -310,7 +315,7 @@ async function main() {
     check(errors.length === 0, `no console error or exception${errors.length ? ': ' + errors.join(' | ') : ''}`);
   } finally {
     await browser.close();
-    rmSync(profile, { recursive: true, force: true, maxRetries: 5, retryDelay: 100 });
+    rmSync(profile, { recursive: true, force: true, maxRetries: 20, retryDelay: 250 });
   }
   console.log(`${passed} passed, ${failed} failed`);
   process.exit(failed === 0 ? 0 : 1);
