@@ -8,26 +8,8 @@
 namespace pointguard::perception {
 namespace {
 
-calibration::CameraModel Camera(double k1, double k2) {
-  calibration::CameraModel camera;
-  camera.width_px = 640;
-  camera.height_px = 480;
-  camera.fu = camera.fv = 460;
-  camera.cu = 319.5;
-  camera.cv = 239.5;
-  camera.distortion = {k1, k2, 0.0002, -0.0001};
-  return camera;
-}
-
-Eigen::Isometry3d Pose(double x, double y, double z, double ax, double ay, double az) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(x, y, z);
-  X.linear() = (Eigen::AngleAxisd(az, Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(ay, Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(ax, Eigen::Vector3d::UnitX()))
-                   .matrix();
-  return X;
-}
+using testing::TagPose;
+using testing::TestCamera;
 
 struct Errors {
   double detector_rms_px = 0, refined_rms_px = 0;
@@ -41,11 +23,11 @@ Errors CornerErrors(const calibration::CameraModel& camera, const testing::TagIm
   Errors errors;
   double det_sq = 0, ref_sq = 0;
   int corners = 0;
-  const Eigen::Isometry3d poses[] = {Pose(0, 0, 0.6, 0.2, -0.3, 0.1),
-                                     Pose(0.25, -0.15, 0.9, -0.4, 0.2, 0.7),
-                                     Pose(-0.35, 0.2, 1.0, 0.5, 0.4, -0.4),
-                                     Pose(0.4, 0.3, 1.3, 0.1, -0.6, 2.0),
-                                     Pose(-0.1, -0.3, 0.8, -0.3, -0.3, -2.5)};
+  const Eigen::Isometry3d poses[] = {TagPose(0, 0, 0.6, 0.2, -0.3, 0.1),
+                                     TagPose(0.25, -0.15, 0.9, -0.4, 0.2, 0.7),
+                                     TagPose(-0.35, 0.2, 1.0, 0.5, 0.4, -0.4),
+                                     TagPose(0.4, 0.3, 1.3, 0.1, -0.6, 2.0),
+                                     TagPose(-0.1, -0.3, 0.8, -0.3, -0.3, -2.5)};
   for (const Eigen::Isometry3d& X_CT : poses) {
     const cv::Mat image = testing::RenderTag(camera, X_CT, family, 17, size, look);
     const auto detections = detector.Detect(image);
@@ -68,14 +50,14 @@ Errors CornerErrors(const calibration::CameraModel& camera, const testing::TagIm
 }
 
 TEST(CornerRefinement, CleanImagesGiveCornersWithinTwentiethOfAPixel) {
-  const Errors e = CornerErrors(Camera(0, 0), {});
+  const Errors e = CornerErrors(TestCamera(0, 0), {});
   EXPECT_EQ(e.images, 5);
   EXPECT_LT(e.refined_rms_px, 0.05) << "detector rms " << e.detector_rms_px;
   EXPECT_LT(e.refined_rms_px, e.detector_rms_px / 2);
 }
 
 TEST(CornerRefinement, StrongBarrelDistortionIsFittedInUndistortedCoordinates) {
-  const Errors e = CornerErrors(Camera(-0.28, 0.07), {});
+  const Errors e = CornerErrors(TestCamera(-0.28, 0.07), {});
   EXPECT_EQ(e.images, 5);
   EXPECT_LT(e.refined_rms_px, 0.05) << "detector rms " << e.detector_rms_px;
 }
@@ -84,13 +66,13 @@ TEST(CornerRefinement, NoiseAndBlurKeepCornersWithinATenthOfAPixel) {
   testing::TagImageSettings look;
   look.blur_sigma_px = 1.0;
   look.noise_sigma = 6;
-  const Errors e = CornerErrors(Camera(-0.28, 0.07), look);
+  const Errors e = CornerErrors(TestCamera(-0.28, 0.07), look);
   EXPECT_EQ(e.images, 5);
   EXPECT_LT(e.refined_rms_px, 0.1) << "detector rms " << e.detector_rms_px;
 }
 
 TEST(CornerRefinement, DisabledOrTinyTagsKeepTheDetectorCorners) {
-  const calibration::CameraModel camera = Camera(-0.2, 0);
+  const calibration::CameraModel camera = TestCamera(-0.2, 0);
   const Corners2d corners = {Eigen::Vector2d(100, 108), Eigen::Vector2d(108, 108),
                              Eigen::Vector2d(108, 100), Eigen::Vector2d(100, 100)};
   const cv::Mat image(480, 640, CV_8UC1, cv::Scalar(128));
@@ -106,7 +88,7 @@ TEST(CornerRefinement, DisabledOrTinyTagsKeepTheDetectorCorners) {
 }
 
 TEST(UndistortedPixelMap, MatchesTheCameraUndistortionEverywhere) {
-  const calibration::CameraModel camera = Camera(-0.28, 0.07);
+  const calibration::CameraModel camera = TestCamera(-0.28, 0.07);
   UndistortedPixelMap map(camera);
   double worst_px = 0;
   for (int y = 0; y < camera.height_px; y += 7) {
@@ -124,12 +106,12 @@ TEST(UndistortedPixelMap, MatchesTheCameraUndistortionEverywhere) {
 }
 
 TEST(CornerRefinement, PixelMapGivesTheDirectUndistortionsCorners) {
-  const calibration::CameraModel camera = Camera(-0.28, 0.07);
+  const calibration::CameraModel camera = TestCamera(-0.28, 0.07);
   const calibration::TagFamily family("tag36h11");
   testing::TagImageSettings look;
   look.noise_sigma = 2;
   look.blur_sigma_px = 0.5;
-  const Eigen::Isometry3d X_CT = Pose(0.25, -0.15, 0.9, -0.4, 0.2, 0.7);
+  const Eigen::Isometry3d X_CT = TagPose(0.25, -0.15, 0.9, -0.4, 0.2, 0.7);
   const cv::Mat image = testing::RenderTag(camera, X_CT, family, 5, 0.1, look);
   calibration::AprilTagDetector detector;
   const auto detections = detector.Detect(image);

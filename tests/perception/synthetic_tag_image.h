@@ -4,6 +4,7 @@
 // (Unit tests of the refinement use it; the acceptance tests use `pointguard generate`.)
 #include <random>
 
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -12,6 +13,28 @@
 #include "pointguard/perception/tag_pose.h"
 
 namespace pointguard::perception::testing {
+
+// The refinement tests' camera: 640x480, f = 460 px, radial k1 and k2 and a little tangential.
+inline calibration::CameraModel TestCamera(double k1, double k2) {
+  calibration::CameraModel camera;
+  camera.width_px = 640;
+  camera.height_px = 480;
+  camera.fu = camera.fv = 460;
+  camera.cu = 319.5;
+  camera.cv = 239.5;
+  camera.distortion = {k1, k2, 0.0002, -0.0001};
+  return camera;
+}
+
+// X_CT from a position and Z-Y-X angles [rad].
+inline Eigen::Isometry3d TagPose(double x, double y, double z, double ax, double ay, double az) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(x, y, z);
+  X.linear() = (Eigen::AngleAxisd(az, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(ay, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(ax, Eigen::Vector3d::UnitX()))
+                   .matrix();
+  return X;
+}
 
 struct TagImageSettings {
   int supersampling = 6;      // samples per pixel along each axis

@@ -10,25 +10,8 @@
 namespace pointguard::perception {
 namespace {
 
-calibration::CameraModel Camera(double k1) {
-  calibration::CameraModel camera;
-  camera.width_px = 640;
-  camera.height_px = 480;
-  camera.fu = camera.fv = 460;
-  camera.cu = 319.5;
-  camera.cv = 239.5;
-  camera.distortion = {k1, 0.1 * k1 * k1, 0.0002, -0.0001};
-  return camera;
-}
-
-Eigen::Isometry3d Pose(double x, double y, double z, double ax, double ay, double az) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(x, y, z);
-  X.linear() = (Eigen::AngleAxisd(az, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(ay, Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(ax, Eigen::Vector3d::UnitX()))
-                   .matrix();
-  return X;
-}
+using testing::TagPose;
+using testing::TestCamera;
 
 struct Errors {
   double start_rms_px = 0, fitted_rms_px = 0, worst_px = 0;
@@ -42,9 +25,9 @@ Errors FitErrors(const calibration::CameraModel& camera, const testing::TagImage
   const calibration::TagFamily family("tag36h11");
   UndistortedPixelMap map(camera);
   const double size = 0.07;
-  const Eigen::Isometry3d poses[] = {Pose(0.0, 0.0, 2.0, 0.2, -0.3, 0.1),  Pose(0.5, -0.4, 2.4, -0.4, 0.2, 0.7),
-                                     Pose(-0.6, 0.3, 2.8, 0.5, 0.4, -0.4), Pose(0.3, 0.35, 2.2, 0.1, -0.6, 2.0),
-                                     Pose(-0.2, -0.3, 2.9, -0.3, -0.3, -2.5), Pose(0.05, 0.1, 2.6, 0.0, 0.0, 0.0)};
+  const Eigen::Isometry3d poses[] = {TagPose(0.0, 0.0, 2.0, 0.2, -0.3, 0.1),  TagPose(0.5, -0.4, 2.4, -0.4, 0.2, 0.7),
+                                     TagPose(-0.6, 0.3, 2.8, 0.5, 0.4, -0.4), TagPose(0.3, 0.35, 2.2, 0.1, -0.6, 2.0),
+                                     TagPose(-0.2, -0.3, 2.9, -0.3, -0.3, -2.5), TagPose(0.05, 0.1, 2.6, 0.0, 0.0, 0.0)};
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> offset(-start_error_px, start_error_px);
   Errors errors;
@@ -72,13 +55,13 @@ Errors FitErrors(const calibration::CameraModel& camera, const testing::TagImage
 }
 
 // The bounds hold with a margin of about 1.4 over what the fit gives here (0.028, 0.057 and
-// 0.026 px rms from 0.24 px): the residual is the model's, one logistic step for the blur of
+// 0.025 px rms from 0.24 px): the residual is the model's, one logistic step for the blur of
 // both the optics and the pixel's area, against this renderer's box-sampled pixels and OpenCV's
 // 3-tap sampled Gaussian (its rms residual is 3-6 grey levels of 200).
 TEST(TagTemplateFit, CleanSmallTagsGiveCornersWithinTwentyFifthOfAPixel) {
   testing::TagImageSettings look;
   look.blur_sigma_px = 0.5;
-  const Errors errors = FitErrors(Camera(-0.05), look, 0.3);
+  const Errors errors = FitErrors(TestCamera(-0.05, 0), look, 0.3);
   EXPECT_EQ(errors.fitted, errors.tags);
   EXPECT_LT(errors.fitted_rms_px, 0.04) << "from " << errors.start_rms_px << " px";
   EXPECT_LT(errors.worst_px, 0.08);
@@ -88,7 +71,7 @@ TEST(TagTemplateFit, NoiseAndBlurKeepSmallTagCornersWithinTwelfthOfAPixel) {
   testing::TagImageSettings look;
   look.blur_sigma_px = 0.8;
   look.noise_sigma = 2;
-  const Errors errors = FitErrors(Camera(-0.05), look, 0.3);
+  const Errors errors = FitErrors(TestCamera(-0.05, 0), look, 0.3);
   EXPECT_EQ(errors.fitted, errors.tags);
   EXPECT_LT(errors.fitted_rms_px, 0.08) << "from " << errors.start_rms_px << " px";
 }
@@ -96,13 +79,13 @@ TEST(TagTemplateFit, NoiseAndBlurKeepSmallTagCornersWithinTwelfthOfAPixel) {
 TEST(TagTemplateFit, StrongBarrelDistortionIsFittedInUndistortedCoordinates) {
   testing::TagImageSettings look;
   look.blur_sigma_px = 0.5;
-  const Errors errors = FitErrors(Camera(-0.28), look, 0.3);
+  const Errors errors = FitErrors(TestCamera(-0.28, 0.07), look, 0.3);
   EXPECT_EQ(errors.fitted, errors.tags);
   EXPECT_LT(errors.fitted_rms_px, 0.04) << "from " << errors.start_rms_px << " px";
 }
 
 TEST(TagTemplateFit, WithoutATagTheDetectorsCornersAreKept) {
-  const calibration::CameraModel camera = Camera(-0.05);
+  const calibration::CameraModel camera = TestCamera(-0.05, 0);
   const calibration::TagFamily family("tag36h11");
   UndistortedPixelMap map(camera);
   const cv::Mat blank(camera.height_px, camera.width_px, CV_8UC1, cv::Scalar(128));
