@@ -45,6 +45,15 @@ TEST(PipelineBadInput, MissingConfigFileIsNamedAndNothingRuns) {
   EXPECT_FALSE(fs::exists(dir.File("out/log.csv")));
 }
 
+// An ifstream opens a directory and reads nothing: the run used to go on without the config.
+TEST(PipelineBadInput, ADirectoryAsConfigFileIsNamedAndNothingRuns) {
+  pointguard::testing::ScratchDir dir;
+  fs::create_directories(dir.File("configs"));
+  const RunOptions o = ShortSim(dir.File("out"), dir.File("configs"));
+  EXPECT_EQ(ErrorOf(o), dir.File("configs") + ": is not a file (a config is one YAML file)");
+  EXPECT_FALSE(fs::exists(dir.File("out/log.csv")));
+}
+
 TEST(PipelineBadInput, CorruptConfigFileNamesTheFileAndNothingRuns) {
   pointguard::testing::ScratchDir dir;
   std::ofstream(dir.File("corrupt.yaml")) << "controller: {d_a: 0.04\nsim: [\n";

@@ -95,7 +95,7 @@ TEST(PipelineConfig, MissingFileIsNamed) {
     ApplyRunConfigFile(path, config);
     FAIL() << "expected an error for a missing config file";
   } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()), path + ": cannot read the config file");
+    EXPECT_EQ(std::string(e.what()), path + ": the config file does not exist");
   }
   try {
     ApplyRunConfigFile(dir.path(), config);

@@ -228,16 +228,21 @@ void ApplyRunConfigText(const std::string& yaml_text, const std::string& source,
   }
 }
 
-void ApplyRunConfigFile(const std::filesystem::path& path, RunConfig& config) {
+std::string ReadRunConfigText(const std::filesystem::path& path) {
   std::error_code error;
-  if (std::filesystem::exists(path, error) && !std::filesystem::is_regular_file(path, error)) {
+  if (!std::filesystem::exists(path, error)) throw std::runtime_error(path.string() + ": the config file does not exist");
+  if (!std::filesystem::is_regular_file(path, error)) {
     throw std::runtime_error(path.string() + ": is not a file (a config is one YAML file)");
   }
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path.string() + ": cannot read the config file");
   std::stringstream text;
   text << in.rdbuf();
-  ApplyRunConfigText(text.str(), path.string(), config);
+  return text.str();
+}
+
+void ApplyRunConfigFile(const std::filesystem::path& path, RunConfig& config) {
+  ApplyRunConfigText(ReadRunConfigText(path), path.string(), config);
 }
 
 }  // namespace pointguard::app

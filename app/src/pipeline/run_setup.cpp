@@ -1,8 +1,6 @@
 #include "run_setup.h"
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "pointguard/app/pipeline/pointing.h"
@@ -13,14 +11,6 @@ namespace pointguard::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot read the config file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 }  // namespace
 
@@ -48,8 +38,7 @@ RunSetup Setup(const RunOptions& o) {
   RunSetup s(o, std::make_unique<control::RobotModel>(LoadModel(o.model)));
   s.config.controller = control::ControllerConfig::FromModel(s.model);
   if (!o.config_file.empty()) {
-    if (!fs::exists(o.config_file)) throw std::runtime_error(o.config_file + ": the config file does not exist");
-    s.config_text = ReadText(o.config_file);
+    s.config_text = ReadRunConfigText(o.config_file);
     ApplyRunConfigText(s.config_text, o.config_file, s.config);
   }
   if (o.duration_s) {

@@ -58,6 +58,9 @@ struct RunConfig {
 // a syntax error, an unknown field or a bad value, and the controller's and perception's own
 // validation errors prefixed with the file name.
 void ApplyRunConfigFile(const std::filesystem::path& path, RunConfig& config);
+// The text of the config file at `path`. Throws std::runtime_error naming it when it is missing,
+// a directory or another non-file (an ifstream opens a directory and reads nothing), or unreadable.
+std::string ReadRunConfigText(const std::filesystem::path& path);
 // The same on YAML text; `source` names it in messages.
 void ApplyRunConfigText(const std::string& yaml_text, const std::string& source, RunConfig& config);
 
