@@ -111,6 +111,40 @@ std::optional<Eigen::Matrix3d> HomographyThrough(const Corners2d& a, const Corne
   return G;
 }
 
+// Where sample q falls in the bitmap under G: (u, v) [cells] along its columns and rows, and
+// the homogeneous scale w of that projection.
+struct CellPoint {
+  double u, v, w;
+};
+CellPoint ToCells(const Params& p, const Sample& q) {
+  const double w = p(6) * q.x + p(7) * q.y + 1.0;
+  return {(p(0) * q.x + p(1) * q.y + p(2)) / w, (p(3) * q.x + p(4) * q.y + p(5)) / w, w};
+}
+
+// The blurred white cells W at a point of both axes' steps, and W's derivatives in u, v, sigma.
+struct WhiteCells {
+  double W = 0, dW_du = 0, dW_dv = 0, dW_ds = 0;
+};
+WhiteCells WhiteAt(const TagTemplate& tag, const AxisSteps& ax, const AxisSteps& ay) {
+  WhiteCells out;
+  for (int row = ay.lo; row < ay.hi; ++row) {
+    double row_w = 0, row_du = 0, row_ds = 0;
+    for (int col = ax.lo; col < ax.hi; ++col) {
+      if (!tag.white(row, col)) continue;
+      const auto c = static_cast<std::size_t>(col);
+      row_w += ax.g[c];
+      row_du += ax.dg_dt[c];
+      row_ds += ax.dg_ds[c];
+    }
+    const auto r = static_cast<std::size_t>(row);
+    out.W += ay.g[r] * row_w;
+    out.dW_du += ay.g[r] * row_du;
+    out.dW_dv += ay.dg_dt[r] * row_w;
+    out.dW_ds += ay.g[r] * row_ds + ay.dg_ds[r] * row_w;
+  }
+  return out;
+}
+
 // The model at every sample: cost, and J^T J and J^T r when `normal` is set. The photometric
 // parameters enter linearly, the homography and the blur through the cells' steps.
 double Evaluate(const std::vector<Sample>& samples, const TagTemplate& tag, const Params& p,
@@ -126,27 +160,10 @@ double Evaluate(const std::vector<Sample>& samples, const TagTemplate& tag, cons
   }
   Params j;
   for (const Sample& q : samples) {
-    const double w = p(6) * q.x + p(7) * q.y + 1.0;
-    const double u = (p(0) * q.x + p(1) * q.y + p(2)) / w;  // along the bitmap's columns
-    const double v = (p(3) * q.x + p(4) * q.y + p(5)) / w;  // along its rows
+    const auto [u, v, w] = ToCells(p, q);
     EvaluateAxis(u, sigma, exp_k, n, ax);
     EvaluateAxis(v, sigma, exp_k, n, ay);
-    double W = 0, dW_du = 0, dW_dv = 0, dW_ds = 0;
-    for (int row = ay.lo; row < ay.hi; ++row) {
-      double row_w = 0, row_du = 0, row_ds = 0;
-      for (int col = ax.lo; col < ax.hi; ++col) {
-        if (!tag.white(row, col)) continue;
-        const auto c = static_cast<std::size_t>(col);
-        row_w += ax.g[c];
-        row_du += ax.dg_dt[c];
-        row_ds += ax.dg_ds[c];
-      }
-      const auto r = static_cast<std::size_t>(row);
-      W += ay.g[r] * row_w;
-      dW_du += ay.g[r] * row_du;
-      dW_dv += ay.dg_dt[r] * row_w;
-      dW_ds += ay.g[r] * row_ds + ay.dg_ds[r] * row_w;
-    }
+    const auto [W, dW_du, dW_dv, dW_ds] = WhiteAt(tag, ax, ay);
     const double O = 1.0 - ax.inside * ay.inside;
     const double M = W + beyond * O;
     const double residual = dark + contrast * M - q.value;
@@ -218,15 +235,10 @@ bool InitialPhotometry(const std::vector<Sample>& samples, const TagTemplate& ta
   AxisSteps ax, ay;
   const double exp_k = std::exp(kLogisticSlope / p(11));
   for (const Sample& q : samples) {
-    const double w = p(6) * q.x + p(7) * q.y + 1.0;
-    EvaluateAxis((p(0) * q.x + p(1) * q.y + p(2)) / w, p(11), exp_k, tag.cells(), ax);
-    EvaluateAxis((p(3) * q.x + p(4) * q.y + p(5)) / w, p(11), exp_k, tag.cells(), ay);
-    double W = 0;
-    for (int row = ay.lo; row < ay.hi; ++row) {
-      for (int col = ax.lo; col < ax.hi; ++col) {
-        if (tag.white(row, col)) W += ay.g[static_cast<std::size_t>(row)] * ax.g[static_cast<std::size_t>(col)];
-      }
-    }
+    const CellPoint at = ToCells(p, q);
+    EvaluateAxis(at.u, p(11), exp_k, tag.cells(), ax);
+    EvaluateAxis(at.v, p(11), exp_k, tag.cells(), ay);
+    const double W = WhiteAt(tag, ax, ay).W;
     const Eigen::Vector3d f(1.0, W, 1.0 - ax.inside * ay.inside);
     A += f * f.transpose();
     b += q.value * f;
