@@ -41,7 +41,6 @@ void CollisionWorld::ComputeBounds(Entry& e) {
     const Eigen::Vector3d c = 0.5 * (p.a + p.b);
     const double r = 0.5 * (p.b - p.a).norm() + p.radius;
     bound_r_S_[static_cast<size_t>(k)] = r;
-    bounds_W_[static_cast<size_t>(k)].r = r;
     lo = lo.cwiseMin(c - Eigen::Vector3d::Constant(r));
     hi = hi.cwiseMax(c + Eigen::Vector3d::Constant(r));
   }
@@ -51,12 +50,9 @@ void CollisionWorld::ComputeBounds(Entry& e) {
     const Primitive& p = primitives_S_[static_cast<size_t>(k)];
     e.bound_r_S = std::max(e.bound_r_S, (0.5 * (p.a + p.b) - e.bound_c_S).norm() + bound_r_S_[static_cast<size_t>(k)]);
   }
-  e.bound_r = e.bound_r_S;
-  e.bound_c_W = e.bound_c_S;
-  for (int k = e.first; k < e.first + e.count; ++k) {
-    const Primitive& p = primitives_W_[static_cast<size_t>(k)];
-    bounds_W_[static_cast<size_t>(k)].c_W = 0.5 * (p.a + p.b);
-  }
+  // primitives_W_ is not posed yet (a new segment): bound nothing until UpdatePoses.
+  SetUnbounded(e.bound_W);
+  for (int k = e.first; k < e.first + e.count; ++k) SetUnbounded(bounds_W_[static_cast<size_t>(k)]);
 }
 
 int CollisionWorld::AddSegment(std::string_view name, int link, std::span<const Primitive> primitives,
@@ -138,10 +134,9 @@ void CollisionWorld::SetPrimitive(int s, int k, const Primitive& primitive_S) {
   Primitive& p = primitives_S_[static_cast<size_t>(e.first + k)];
   p = primitive_S;
   if (p.kind == Primitive::Kind::kSphere) p.b = p.a;
+  // primitives_W_ keeps the old primitive until UpdatePoses: ComputeBounds culls nothing of e
+  // until then.
   ComputeBounds(e);
-  // primitives_W_ keeps the old primitive until UpdatePoses: cull nothing of e until then.
-  e.bound_r = std::numeric_limits<double>::infinity();
-  for (int i = e.first; i < e.first + e.count; ++i) bounds_W_[static_cast<size_t>(i)].r = e.bound_r;
 }
 
 void CollisionWorld::UpdatePoses(const KinematicsWorkspace& ws) {
@@ -162,13 +157,19 @@ void CollisionWorld::UpdatePoses(const KinematicsWorkspace& ws) {
       p_W.a = X_WS * p_S.a;
       p_W.b = p_S.kind == Primitive::Kind::kSphere ? p_W.a : Eigen::Vector3d(X_WS * p_S.b);
     }
+    e.bound_W.lo_W = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    e.bound_W.hi_W = -e.bound_W.lo_W;
     for (int k = e.first; k < e.first + e.count; ++k) {
       const Primitive& p_W = primitives_W_[static_cast<size_t>(k)];
-      bounds_W_[static_cast<size_t>(k)].c_W = 0.5 * (p_W.a + p_W.b);
-      bounds_W_[static_cast<size_t>(k)].r = bound_r_S_[static_cast<size_t>(k)];
+      Bound& bound = bounds_W_[static_cast<size_t>(k)];
+      bound.c_W = 0.5 * (p_W.a + p_W.b);
+      bound.r = bound_r_S_[static_cast<size_t>(k)];
+      SetBox(p_W, bound);
+      e.bound_W.lo_W = e.bound_W.lo_W.cwiseMin(bound.lo_W);
+      e.bound_W.hi_W = e.bound_W.hi_W.cwiseMax(bound.hi_W);
     }
-    e.bound_c_W = X_WS * e.bound_c_S;
-    e.bound_r = e.bound_r_S;
+    e.bound_W.c_W = X_WS * e.bound_c_S;
+    e.bound_W.r = e.bound_r_S;
   }
 }
 
@@ -186,19 +187,55 @@ SegmentDistance CollisionWorld::Distance(int a, int b) const {
   best.link_a = ea.link;
   best.link_b = eb.link;
   best.distance = std::numeric_limits<double>::infinity();
+  auto evaluate = [&](int i, int k) {
+    const SignedDistance d =
+        PrimitiveDistance(primitives_W_[static_cast<size_t>(i)], primitives_W_[static_cast<size_t>(k)]);
+    best.distance = d.distance;
+    best.p_WA = d.p_A;
+    best.p_WB = d.p_B;
+    best.nhat_BA_W = d.nhat_BA;
+  };
+  if (ea.count == 0 || eb.count == 0) return best;
+  if (ea.count == 1 && eb.count == 1) {
+    evaluate(ea.first, eb.first);
+    return best;
+  }
+  // Multi-primitive segments (a fitted torso against a fitted arm: a dozen primitive pairs):
+  // the pair of nearest bounding spheres goes first, so that its distance lets the bounds skip
+  // most of the others. A bound is below the distance it bounds by more than rounding, so a
+  // skipped pair could not even tie: the result is the index-order first minimum, as in one
+  // ordered pass.
+  int seed_i = ea.first, seed_k = eb.first;
+  double seed_bound = std::numeric_limits<double>::infinity();
   for (int i = ea.first; i < ea.first + ea.count; ++i) {
     const Bound& bi = bounds_W_[static_cast<size_t>(i)];
     for (int k = eb.first; k < eb.first + eb.count; ++k) {
       const Bound& bk = bounds_W_[static_cast<size_t>(k)];
-      // A pair that cannot be strictly closer than the best so far would not replace it.
-      if (ea.count + eb.count > 2 && LowerBound(bi.c_W, bi.r, bk.c_W, bk.r) >= best.distance) continue;
+      const double sphere = (bi.c_W - bk.c_W).norm() - bi.r - bk.r;
+      if (sphere < seed_bound) {
+        seed_bound = sphere;
+        seed_i = i;
+        seed_k = k;
+      }
+    }
+  }
+  evaluate(seed_i, seed_k);
+  const int count_b = eb.count;
+  const int seed_order = (seed_i - ea.first) * count_b + (seed_k - eb.first);
+  int best_order = seed_order;
+  for (int i = ea.first; i < ea.first + ea.count; ++i) {
+    const Bound& bi = bounds_W_[static_cast<size_t>(i)];
+    for (int k = eb.first; k < eb.first + eb.count; ++k) {
+      const int o = (i - ea.first) * count_b + (k - eb.first);
+      if (o == seed_order || !BoundBelow(bi, bounds_W_[static_cast<size_t>(k)], best.distance)) continue;
       const SignedDistance d =
           PrimitiveDistance(primitives_W_[static_cast<size_t>(i)], primitives_W_[static_cast<size_t>(k)]);
-      if (d.distance < best.distance) {
+      if (d.distance < best.distance || (d.distance == best.distance && o < best_order)) {
         best.distance = d.distance;
         best.p_WA = d.p_A;
         best.p_WB = d.p_B;
         best.nhat_BA_W = d.nhat_BA;
+        best_order = o;
       }
     }
   }
@@ -214,7 +251,7 @@ void CollisionWorld::AddNearPrimitives(const SegmentDistance& closest, double th
     const Bound& bi = bounds_W_[static_cast<size_t>(i)];
     for (int k = eb.first; k < eb.first + eb.count; ++k) {
       const Bound& bk = bounds_W_[static_cast<size_t>(k)];
-      if (LowerBound(bi.c_W, bi.r, bk.c_W, bk.r) >= threshold) continue;
+      if (!BoundBelow(bi, bk, threshold)) continue;
       const SignedDistance d =
           PrimitiveDistance(primitives_W_[static_cast<size_t>(i)], primitives_W_[static_cast<size_t>(k)]);
       if (!(d.distance < threshold) || (d.p_A == closest.p_WA && d.p_B == closest.p_WB)) continue;
@@ -240,10 +277,11 @@ void CollisionWorld::Evaluate(std::span<const SegmentPair> pairs, double thresho
   report.truncated = false;
   report.closest = SegmentDistance{};
   report.closest.distance = std::numeric_limits<double>::infinity();
-  // Broad phase: each pair's lower bound from the segments' spheres. Pass 1 evaluates, in list
-  // order, the pairs that may be closer than either threshold: near() and near_primitives()
-  // are exact. Pass 2 finds the closest pair exactly among the rest, skipping a pair whose
-  // bound is no less than the best distance so far.
+  // Broad phase: each pair's lower bound from the segments' spheres and boxes. Pass 1
+  // evaluates, in list order, the pairs that may be closer than either threshold: near() and
+  // near_primitives() are exact. Pass 2 finds the closest pair exactly among the rest, skipping
+  // a pair whose bound is no less than the best distance so far; when pass 1 found a pair
+  // closer than the cut, every other pair's bound is above it and pass 2 has nothing to do.
   const double cut = std::max(threshold, primitive_threshold);
   size_t closest_index = 0;  // list order breaks ties between equal distances, as one pass would
   for (size_t i = 0; i < pairs.size(); ++i) {
@@ -252,7 +290,7 @@ void CollisionWorld::Evaluate(std::span<const SegmentPair> pairs, double thresho
     const Entry& eb = segments_[static_cast<size_t>(pair.b)];
     if (!ea.enabled || !eb.enabled) continue;
     ++report.num_evaluated;
-    if (!(LowerBound(ea.bound_c_W, ea.bound_r, eb.bound_c_W, eb.bound_r) < cut)) continue;
+    if (!BoundBelow(ea.bound_W, eb.bound_W, cut)) continue;
     const SegmentDistance d = Distance(pair.a, pair.b);
     if (d.distance < report.closest.distance) {
       report.closest = d;
@@ -267,14 +305,15 @@ void CollisionWorld::Evaluate(std::span<const SegmentPair> pairs, double thresho
     }
     if (d.distance < primitive_threshold) AddNearPrimitives(d, primitive_threshold, report);
   }
+  if (report.closest.distance < cut) return;
   for (size_t i = 0; i < pairs.size(); ++i) {
     const SegmentPair& pair = pairs[i];
     const Entry& ea = segments_[static_cast<size_t>(pair.a)];
     const Entry& eb = segments_[static_cast<size_t>(pair.b)];
-    if (!ea.enabled || !eb.enabled) continue;
-    const double bound = LowerBound(ea.bound_c_W, ea.bound_r, eb.bound_c_W, eb.bound_r);
+    if (!ea.enabled || !eb.enabled || BoundBelow(ea.bound_W, eb.bound_W, cut)) continue;
+    const double bound = LowerBound(ea.bound_W, eb.bound_W);
     const double best = report.closest.distance;
-    if (bound < cut || bound > best || (bound == best && i > closest_index)) continue;
+    if (bound > best || (bound == best && i > closest_index)) continue;
     const SegmentDistance d = Distance(pair.a, pair.b);
     if (d.distance < best || (d.distance == best && i < closest_index)) {
       report.closest = d;

@@ -1,11 +1,13 @@
 // Self-distance of the humanoid per control tick: the paper's 28 segment pairs with
 // closest-pair selection and the yellow-zone list (goal: median <= 2 us), from link poses to
-// the report; and, for comparison, every non-adjacent pair.
+// the report; and, for comparison, every non-adjacent pair and TALOS at the controller's
+// thresholds.
 #include <random>
 #include <vector>
 
 #include "control_bench_reporter.h"
 #include "pointguard/control/collision_world.h"
+#include "pointguard/control/controller_config.h"
 #include "pointguard/control/kinematics.h"
 #include "pointguard/robot_sim/robot_model_file.h"
 
@@ -36,7 +38,9 @@ struct Postures {
   std::vector<KinematicsWorkspace> workspaces;
 };
 
-void Run(benchmark::State& state, const RobotModel& model) {
+// `controller_thresholds`: evaluate as Controller::Step does (near() to d_safe, the further
+// primitive pairs of multi-capsule segments to d_a), not to d_a alone.
+void Run(benchmark::State& state, const RobotModel& model, bool controller_thresholds = false) {
   const Postures postures(model);
   CollisionWorld world(model);
   CollisionReport report(static_cast<int>(model.collision_pairs().size()));
@@ -44,7 +48,11 @@ void Run(benchmark::State& state, const RobotModel& model) {
   int near = 0;
   for (auto _ : state) {
     world.UpdatePoses(postures.workspaces[i]);
-    world.Evaluate(model.parameters().d_a, report);
+    if (controller_thresholds) {
+      world.Evaluate(ControllerConfig{}.d_safe, report, model.parameters().d_a);
+    } else {
+      world.Evaluate(model.parameters().d_a, report);
+    }
     benchmark::DoNotOptimize(report.closest.distance);
     near += static_cast<int>(report.near().size());
     i = (i + 1) % kConfigurations;
@@ -69,6 +77,15 @@ void BM_AllNonAdjacentPairs_ClosestPair(benchmark::State& state) {
 }
 BENCHMARK(BM_AllNonAdjacentPairs_ClosestPair);
 
+// TALOS (robot_sim/robots/talos/talos.yaml): fitted multi-capsule links and its SRDF-filtered
+// pairs, at the controller's thresholds.
+void BM_Talos_ControllerThresholds(benchmark::State& state) {
+  static const RobotModel model(pointguard::robot_sim::LoadRobotDescription(
+      std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/robots/talos/talos.yaml"));
+  Run(state, model, true);
+}
+BENCHMARK(BM_Talos_ControllerThresholds);
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -77,5 +94,7 @@ int main(int argc, char** argv) {
                                  c.MedianNs("BM_PaperPairs_ClosestPair"), 2000.0);
     std::printf("%-58s median %8.1f ns   (no goal)\n", "all non-adjacent pairs, same work",
                 c.MedianNs("BM_AllNonAdjacentPairs_ClosestPair"));
+    std::printf("%-58s median %8.1f ns   (no goal)\n", "talos, pairs to d_safe + primitive pairs to d_a",
+                c.MedianNs("BM_Talos_ControllerThresholds"));
   });
 }

@@ -5,7 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "humanoid_fixture.h"
 
@@ -91,6 +95,103 @@ TEST(CollisionWorld, ReportHoldsTheClosestPairAndEveryPairBelowTheThreshold) {
     reports_with_near_pairs += expected_near.empty() ? 0 : 1;
   }
   EXPECT_GT(reports_with_near_pairs, 100) << "random postures must exercise the yellow-zone list";
+}
+
+// Brute force, no broad phase: the first primitive pair (in index order) of least distance.
+SegmentDistance BruteForceDistance(const CollisionWorld& world, int a, int b) {
+  SegmentDistance best;
+  best.segment_a = a;
+  best.segment_b = b;
+  best.link_a = world.segment_link(a);
+  best.link_b = world.segment_link(b);
+  best.distance = std::numeric_limits<double>::infinity();
+  for (const Primitive& pa : world.WorldPrimitives(a)) {
+    for (const Primitive& pb : world.WorldPrimitives(b)) {
+      const SignedDistance d = PrimitiveDistance(pa, pb);
+      if (d.distance < best.distance) {
+        best.distance = d.distance;
+        best.p_WA = d.p_A;
+        best.p_WB = d.p_B;
+        best.nhat_BA_W = d.nhat_BA;
+      }
+    }
+  }
+  return best;
+}
+
+void ExpectSame(const SegmentDistance& got, const SegmentDistance& want, const std::string& what) {
+  ASSERT_EQ(got.segment_a, want.segment_a) << what;
+  ASSERT_EQ(got.segment_b, want.segment_b) << what;
+  ASSERT_EQ(got.distance, want.distance) << what;
+  ASSERT_EQ(got.p_WA, want.p_WA) << what;
+  ASSERT_EQ(got.p_WB, want.p_WB) << what;
+  ASSERT_EQ(got.nhat_BA_W, want.nhat_BA_W) << what;
+}
+
+TEST(CollisionWorld, BroadPhaseChangesNoResultOnAFittedRobot) {
+  // TALOS: links fitted with several capsules, long ones beside each other, where the bounding
+  // spheres and boxes skip most primitive pairs. Every result must be bit for bit the brute
+  // force's: the closest pair (list order breaking ties), near() and near_primitives(), at
+  // the controller's thresholds, at one where pass 2 has to find the closest pair, and at none.
+  const RobotModel& model = ::pointguard::testing::Talos();
+  Posed posed(model);
+  CollisionReport report(static_cast<int>(model.collision_pairs().size()));
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  int multi_primitive_near = 0, pass_two = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    // Half uniform in the joint ranges (deep overlaps), half around the rest posture (near
+    // misses, the controller's working range).
+    VectorXd q = RandomConfiguration(model, rng);
+    if (trial % 2 == 1) {
+      q = model.rest_configuration();
+      for (int j = 0; j < model.num_joints(); ++j) {
+        q[j] = std::clamp(q[j] + noise(rng), model.joint(j).lower, model.joint(j).upper);
+      }
+    }
+    posed.Pose(model, q);
+    const struct {
+      double threshold, primitive_threshold;
+    } cases[] = {{0.10, 0.04}, {-0.5, -std::numeric_limits<double>::infinity()}, {0.0, 0.0}};
+    for (const auto& [threshold, primitive_threshold] : cases) {
+      posed.world.Evaluate(threshold, report, primitive_threshold);
+      SegmentDistance closest;
+      closest.distance = std::numeric_limits<double>::infinity();
+      std::vector<SegmentDistance> near, near_primitives;
+      for (const SegmentPair& pair : posed.world.pairs()) {
+        const SegmentDistance d = BruteForceDistance(posed.world, pair.a, pair.b);
+        ExpectSame(posed.world.Distance(pair.a, pair.b), d, "Distance " + posed.world.segment_name(pair.a) + " - " +
+                                                                 posed.world.segment_name(pair.b));
+        if (d.distance < closest.distance) closest = d;
+        if (d.distance < threshold) near.push_back(d);
+        if (!(d.distance < primitive_threshold)) continue;
+        for (const Primitive& pa : posed.world.WorldPrimitives(pair.a)) {
+          for (const Primitive& pb : posed.world.WorldPrimitives(pair.b)) {
+            const SignedDistance p = PrimitiveDistance(pa, pb);
+            if (!(p.distance < primitive_threshold) || (p.p_A == d.p_WA && p.p_B == d.p_WB)) continue;
+            SegmentDistance extra = d;
+            extra.distance = p.distance;
+            extra.p_WA = p.p_A;
+            extra.p_WB = p.p_B;
+            extra.nhat_BA_W = p.nhat_BA;
+            near_primitives.push_back(extra);
+          }
+        }
+      }
+      ExpectSame(report.closest, closest, "closest");
+      ASSERT_EQ(report.near().size(), near.size());
+      for (size_t k = 0; k < near.size(); ++k) ExpectSame(report.near()[k], near[k], "near " + std::to_string(k));
+      ASSERT_FALSE(report.truncated);
+      ASSERT_EQ(report.near_primitives().size(), near_primitives.size());
+      for (size_t k = 0; k < near_primitives.size(); ++k) {
+        ExpectSame(report.near_primitives()[k], near_primitives[k], "near primitive " + std::to_string(k));
+      }
+      multi_primitive_near += near_primitives.empty() ? 0 : 1;
+      pass_two += closest.distance >= std::max(threshold, primitive_threshold) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(multi_primitive_near, 50) << "postures must exercise the further primitive pairs";
+  EXPECT_GT(pass_two, 50) << "postures must exercise the search for a closest pair beyond the thresholds";
 }
 
 TEST(CollisionWorld, FullReportIsTruncatedNotOverrun) {

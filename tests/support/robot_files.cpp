@@ -17,4 +17,10 @@ const control::RobotModel& Humanoid() {
   return model;
 }
 
+const control::RobotModel& Talos() {
+  static const control::RobotModel model =
+      LoadRobotModelFile(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/robots/talos/talos.yaml");
+  return model;
+}
+
 }  // namespace pointguard::testing

@@ -14,5 +14,7 @@ control::RobotDescription LoadRobotDescriptionFile(const std::string& path);
 control::RobotModel LoadRobotModelFile(const std::string& path);
 // The repository's humanoid, loaded once.
 const control::RobotModel& Humanoid();
+// TALOS imported from its URDF (robot_sim/robots/talos/talos.yaml), loaded once.
+const control::RobotModel& Talos();
 
 }  // namespace pointguard::testing

@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <span>
 #include <string>
@@ -121,6 +123,17 @@ class CollisionWorld {
   // closer than `threshold`.
   void AddNearPrimitives(const SegmentDistance& closest, double threshold, CollisionReport& report) const;
 
+  // A sphere and an axis-aligned box enclosing one primitive (or a segment), in W: the broad
+  // phase. Their distances to another's bound the primitives' from below, so a pair is skipped
+  // only where it cannot change a result. The sphere is tight for short primitives, the box for
+  // long ones along the body's axes (an upper arm beside the torso), where a sphere is not.
+  // After SetPrimitive, until UpdatePoses, r is infinite and the box is all of space: no bound.
+  struct Bound {
+    Eigen::Vector3d c_W = Eigen::Vector3d::Zero();
+    double r = 0.0;
+    Eigen::Vector3d lo_W = Eigen::Vector3d::Zero();
+    Eigen::Vector3d hi_W = Eigen::Vector3d::Zero();
+  };
   struct Entry {
     std::string name;
     int link = kWorld;
@@ -136,18 +149,52 @@ class CollisionWorld {
     Eigen::Vector3d p_WLo = Eigen::Vector3d::Zero();  // m, the link origin in W
     Eigen::Vector3d bound_c_S = Eigen::Vector3d::Zero();  // a sphere enclosing the primitives, in S
     double bound_r_S = 0.0;
-    Eigen::Vector3d bound_c_W = Eigen::Vector3d::Zero();  // that sphere as of the last UpdatePoses
-    double bound_r = 0.0;                                 // (infinite after SetPrimitive until then)
+    Bound bound_W = {};  // that sphere and the primitives' box, as of the last UpdatePoses
   };
-  // A sphere enclosing one primitive, in W: the broad phase. Its distance to another bounds
-  // the primitives' from below, so a pair is skipped only where it cannot change a result.
-  struct Bound {
-    Eigen::Vector3d c_W = Eigen::Vector3d::Zero();
-    double r = 0.0;
-  };
-  // 1 nm less than the spheres' distance: rounding never lets a bound exceed the exact distance.
-  static double LowerBound(const Eigen::Vector3d& c_a, double r_a, const Eigen::Vector3d& c_b, double r_b) {
-    return (c_a - c_b).norm() - r_a - r_b - 1e-9;
+  // 1 nm less than the larger of the spheres' and the boxes' distances: rounding never lets a
+  // bound exceed the exact distance. Overlapping boxes bound nothing (the primitives may
+  // overlap, and a signed distance goes below 0).
+  // (Scalar code: the broad phase runs these on every pair, and Eigen's temporaries keep the
+  // compiler from inlining them.)
+  static double LowerBound(const Bound& a, const Bound& b) {
+    double max_gap = 0.0, gap2 = 0.0, c2 = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double gap = std::max(b.lo_W[i] - a.hi_W[i], a.lo_W[i] - b.hi_W[i]);
+      max_gap = std::max(max_gap, gap);
+      if (gap > 0.0) gap2 += gap * gap;
+      const double dc = a.c_W[i] - b.c_W[i];
+      c2 += dc * dc;
+    }
+    const double sphere = std::sqrt(c2) - a.r - b.r;
+    return (max_gap > 0.0 ? std::max(sphere, std::sqrt(gap2)) : sphere) - 1e-9;
+  }
+  // LowerBound(a, b) < limit, without square roots, the spheres first: they reject most far
+  // pairs, and the boxes those the spheres cannot.
+  static bool BoundBelow(const Bound& a, const Bound& b, double limit) {
+    const double l = limit + 1e-9;
+    const double s = l + a.r + b.r;  // the sphere bound is below limit iff |c_a - c_b| < s
+    if (!(s > 0.0)) return false;
+    const double dx = a.c_W.x() - b.c_W.x(), dy = a.c_W.y() - b.c_W.y(), dz = a.c_W.z() - b.c_W.z();
+    if (dx * dx + dy * dy + dz * dz >= s * s) return false;
+    const double gx = std::max(b.lo_W.x() - a.hi_W.x(), a.lo_W.x() - b.hi_W.x());
+    const double gy = std::max(b.lo_W.y() - a.hi_W.y(), a.lo_W.y() - b.hi_W.y());
+    const double gz = std::max(b.lo_W.z() - a.hi_W.z(), a.lo_W.z() - b.hi_W.z());
+    // A positive gap is a positive bound: not below a limit <= 0, nor below one it reaches.
+    if ((gx > 0.0 && gx >= l) || (gy > 0.0 && gy >= l) || (gz > 0.0 && gz >= l)) return false;
+    const double px = std::max(gx, 0.0), py = std::max(gy, 0.0), pz = std::max(gz, 0.0);
+    return px * px + py * py + pz * pz < l * l || !(px > 0.0 || py > 0.0 || pz > 0.0);
+  }
+  // The box of a primitive in W.
+  static void SetBox(const Primitive& p_W, Bound& bound) {
+    const Eigen::Vector3d r = Eigen::Vector3d::Constant(p_W.radius);
+    bound.lo_W = p_W.a.cwiseMin(p_W.b) - r;
+    bound.hi_W = p_W.a.cwiseMax(p_W.b) + r;
+  }
+  static void SetUnbounded(Bound& bound) {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    bound.r = kInf;
+    bound.lo_W = Eigen::Vector3d::Constant(-kInf);
+    bound.hi_W = Eigen::Vector3d::Constant(kInf);
   }
   // The spheres of segment e's primitives and of the segment, from primitives_S_ (rigid motion
   // keeps their radii, so UpdatePoses only moves their centres).
