@@ -3,10 +3,16 @@
 // Step allocates nothing.
 #include <gtest/gtest.h>
 
+#include <Eigen/QR>
+#include <Eigen/SVD>
+
 #include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "pointguard/control/blending.h"
 #include "pointguard/control/controller.h"
@@ -73,6 +79,106 @@ TEST(PseudoInverse, StaysBoundedAtASingularity) {
   EXPECT_TRUE(x.allFinite());
   EXPECT_LT(x.norm(), 10.0) << "the damped inverse must not blow up on a rank-deficient J";
   EXPECT_GT(inverse.num_damped(), 0);
+}
+
+// J (8 x 18) with singular values `sigma` (random orthonormal directions) and mobilities w_inv.
+RowsJacobian<8> JacobianWithSingularValues(const Eigen::Matrix<double, 8, 1>& sigma, std::mt19937_64& rng) {
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd a(18, 18), b(8, 8);
+  for (int i = 0; i < a.size(); ++i) a.data()[i] = normal(rng);
+  for (int i = 0; i < b.size(); ++i) b.data()[i] = normal(rng);
+  const Eigen::MatrixXd V = Eigen::HouseholderQR<Eigen::MatrixXd>(a).householderQ();
+  const Eigen::MatrixXd U = Eigen::HouseholderQR<Eigen::MatrixXd>(b).householderQ();
+  return U * sigma.asDiagonal() * V.leftCols(8).transpose();
+}
+
+// The selectively damped inverse written out from its definition, one eigen-direction at a time.
+JointVector ReferenceSelectivelyDamped(const RowsJacobian<8>& J, const JointVector& w_inv, double epsilon,
+                                       double max_damping, const Eigen::Matrix<double, 8, 1>& y) {
+  const Eigen::MatrixXd WinvJt = w_inv.asDiagonal() * J.transpose();
+  const Eigen::MatrixXd A = J * WinvJt;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(A);
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(8);
+  for (int i = 0; i < 8; ++i) {
+    const double sigma2 = std::max(0.0, eigen.eigenvalues()[i]);
+    const double eps2 = epsilon * epsilon;
+    const double mu2 = sigma2 < eps2 ? max_damping * max_damping * (1.0 - sigma2 / eps2) : 0.0;
+    const Eigen::VectorXd v = eigen.eigenvectors().col(i);
+    z += v * (v.dot(y) / (sigma2 + mu2 + 1e-12));
+  }
+  return WinvJt * z;
+}
+
+TEST(PseudoInverse, MatchesItsDefinitionOnBothSidesOfTheDampingThreshold) {
+  // The inverse finds the damped directions alone and factorises by Cholesky, with a full
+  // eigendecomposition as the fallback; every spectrum must give the definition's J#: one or
+  // several directions below epsilon, none, a rank-deficient J, two nearly equal singular
+  // values straddling epsilon (the fallback), a zero J.
+  std::mt19937_64 rng(11);
+  const double e = 0.04, max_damping = 0.04;
+  using Spectrum = Eigen::Matrix<double, 8, 1>;
+  std::vector<std::pair<std::string, Spectrum>> spectra;
+  for (const double ratio : {0.0, 0.3, 0.99, 1.01, 1.5, 3.0, 30.0}) {
+    spectra.push_back({"smallest " + std::to_string(ratio) + " epsilon",
+                       (Spectrum() << ratio * e, 0.2, 0.5, 0.7, 1.0, 1.3, 2.0, 4.0).finished()});
+  }
+  spectra.push_back({"three below", (Spectrum() << 0.1 * e, 0.5 * e, 0.8 * e, 0.7, 1.0, 1.3, 2.0, 4.0).finished()});
+  spectra.push_back({"rank 5", (Spectrum() << 0.0, 0.0, 0.0, 0.7, 1.0, 1.3, 2.0, 4.0).finished()});
+  spectra.push_back({"straddling pair", (Spectrum() << 0.999 * e, 1.001 * e, 0.5, 0.7, 1.0, 1.3, 2.0, 4.0).finished()});
+  spectra.push_back({"equal pair below", (Spectrum() << 0.5 * e, 0.5 * e, 0.5, 0.7, 1.0, 1.3, 2.0, 4.0).finished()});
+  spectra.push_back({"zero", Spectrum::Zero()});
+  for (const bool unit_mobilities : {true, false}) {
+    for (const auto& [name, sigma] : spectra) {
+      const RowsJacobian<8> J = JacobianWithSingularValues(sigma, rng);
+      JointVector w_inv = JointVector::Ones(18);
+      if (!unit_mobilities) {
+        for (int j = 0; j < 18; ++j) w_inv[j] = 0.5 + 0.1 * j;  // mobilities weight the joints
+      }
+      const Eigen::Matrix<double, 8, 1> y = Eigen::Matrix<double, 8, 1>::Random();
+      SelectivelyDampedInverse<8> inverse;
+      inverse.Compute(J, w_inv, e, max_damping);
+      JointVector x(18);
+      inverse.Apply(y, x);
+      const JointVector reference = ReferenceSelectivelyDamped(J, w_inv, e, max_damping, y);
+      EXPECT_LT((x - reference).norm(), 1e-9 * (1.0 + reference.norm())) << name;
+      // With unit mobilities J W^-1 J^T's eigenvalues are sigma^2 exactly: only the pair too
+      // close to separate quickly needs the eigendecomposition, and the counts are known.
+      if (!unit_mobilities) continue;
+      EXPECT_EQ(inverse.eigendecomposed(), name == "straddling pair") << name;
+      const int below = static_cast<int>((sigma.array() < e).count());
+      EXPECT_EQ(inverse.num_damped(), below) << name;
+    }
+  }
+}
+
+TEST(PseudoInverse, IsContinuousWhereTheDampingStarts) {
+  // Sweeping the smallest singular value through epsilon crosses from the eigen path to the
+  // Cholesky shortcut; the output must not jump there.
+  std::mt19937_64 rng(5);
+  const double epsilon = 0.04;
+  Eigen::Matrix<double, 8, 1> sigma;
+  sigma << epsilon, 0.2, 0.5, 0.7, 1.0, 1.3, 2.0, 4.0;
+  const RowsJacobian<8> J0 = JacobianWithSingularValues(sigma, rng);
+  const Eigen::Matrix<double, 8, 1> y = Eigen::Matrix<double, 8, 1>::Random();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J0, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  JointVector previous;
+  int damped_changes = 0, last_damped = -1;
+  for (int k = -50; k <= 50; ++k) {
+    Eigen::VectorXd s = svd.singularValues();
+    s[7] = epsilon * (1.0 + 1e-4 * k);  // the smallest, through epsilon
+    const RowsJacobian<8> J = svd.matrixU() * s.asDiagonal() * svd.matrixV().transpose();
+    SelectivelyDampedInverse<8> inverse;
+    inverse.Compute(J, JointVector::Ones(18), epsilon, 0.04);
+    JointVector x(18);
+    inverse.Apply(y, x);
+    if (k > -50) {
+      EXPECT_LT((x - previous).norm(), 1e-2 * x.norm()) << "step " << k;
+    }
+    if (last_damped >= 0 && inverse.num_damped() != last_damped) ++damped_changes;
+    last_damped = inverse.num_damped();
+    previous = x;
+  }
+  EXPECT_EQ(damped_changes, 1) << "the sweep must cross the threshold once";
 }
 
 TEST(TargetTrajectory, MovesOnAStraightLineWithBoundedSpeedAndArrives) {

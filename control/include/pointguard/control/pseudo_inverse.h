@@ -43,20 +43,32 @@ class SelectivelyDampedInverse {
  public:
   using Jacobian = RowsJacobian<Rows>;
   using TaskVector = Eigen::Matrix<double, Rows, 1>;
+  using Matrix = Eigen::Matrix<double, Rows, Rows>;
 
   // Factorises J (Rows x n) with the joint mobilities w_inv (n, >= 0). epsilon: singular
   // value below which damping starts (same unit as J); max_damping: the damping reached at
   // sigma = 0. Allocation-free, never fails: every output is finite for finite input.
   void Compute(const Jacobian& J, const JointVector& w_inv, double epsilon, double max_damping) {
     WinvJt_.noalias() = w_inv.asDiagonal() * J.transpose();
-    const Eigen::Matrix<double, Rows, Rows> A = J * WinvJt_;
-    solver_.compute(A);
-    const auto& s = solver_.eigenvalues();  // sigma^2, ascending
+    Matrix A;
+    A.noalias() = J * WinvJt_;
     const double eps2 = epsilon * epsilon;
     const double max2 = max_damping * max_damping;
-    Eigen::Matrix<double, Rows, 1> inv;
+    // J# = W^-1 J^T (A + D)^-1, D = sum of mu^2 v v^T over A's eigen-directions v with
+    // sigma^2 < eps^2. A task of two hands and a gaze has one or two such directions at most
+    // postures, so they are found alone (FindDampedDirections) and A + D is factorised by
+    // Cholesky; a full eigendecomposition costs several times more, and is the fallback.
+    Matrix damped = A;
+    if (FindDampedDirections(A, eps2, max2, damped)) {
+      llt_.compute(damped + kFloor * Matrix::Identity());
+      cholesky_ = true;
+      return;
+    }
+    cholesky_ = false;
+    solver_.compute(A);
+    const auto& s = solver_.eigenvalues();  // sigma^2, ascending
+    TaskVector inv;
     num_damped_ = 0;
-    min_singular_value_ = std::sqrt(std::max(0.0, s[0]));
     for (int i = 0; i < Rows; ++i) {
       const double sigma2 = std::max(0.0, s[i]);
       double mu2 = 0.0;
@@ -64,8 +76,7 @@ class SelectivelyDampedInverse {
         mu2 = max2 * (1.0 - sigma2 / eps2);
         ++num_damped_;
       }
-      // The floor keeps a zero row (an unset task) at a zero output instead of 0/0.
-      inv[i] = 1.0 / (sigma2 + mu2 + 1e-12);
+      inv[i] = 1.0 / (sigma2 + mu2 + kFloor);
     }
     const auto& V = solver_.eigenvectors();
     inverse_.noalias() = V * inv.asDiagonal() * V.transpose();
@@ -74,19 +85,87 @@ class SelectivelyDampedInverse {
   // x = J# y.
   template <typename Out>
   void Apply(const TaskVector& y, Out& x) const {
-    const TaskVector z = inverse_ * y;
+    const TaskVector z = cholesky_ ? TaskVector(llt_.solve(y)) : TaskVector(inverse_ * y);
     x.noalias() = WinvJt_ * z;
   }
 
-  int num_damped() const { return num_damped_; }              // damped singular directions
-  double min_singular_value() const { return min_singular_value_; }
+  int num_damped() const { return num_damped_; }  // damped singular directions
+  // Whether the last Compute fell back to the full eigendecomposition.
+  bool eigendecomposed() const { return !cholesky_; }
 
  private:
+  // Keeps a zero row (an unset task) at a zero output instead of 0/0.
+  static constexpr double kFloor = 1e-12;
+  // Inverse iteration: converged when |M x - rho x| <= kTolerance * trace; the shift keeps a
+  // singular M factorisable; past kMaxIterations (eigenvalues too close to separate quickly)
+  // the eigendecomposition takes over.
+  static constexpr double kTolerance = 1e-14;
+  static constexpr double kShift = 1e-10;
+  static constexpr int kMaxIterations = 40;
+
+  // Adds mu^2 v v^T to `damped` for every eigen-direction (sigma^2, v) of A below eps2, found
+  // from the smallest up: inverse iteration gives the smallest eigenpair of M, which is then
+  // lifted out of the way (M += trace v v^T) until M - eps2 I is positive definite (Cholesky
+  // succeeds: nothing below eps2 is left). False when an iteration does not converge.
+  bool FindDampedDirections(const Matrix& A, double eps2, double max2, Matrix& damped) {
+    num_damped_ = 0;
+    const double scale = A.trace() + eps2;  // above every eigenvalue of A
+    Matrix M = A;
+    for (int found = 0; found < Rows; ++found) {
+      llt_.compute(M - eps2 * Matrix::Identity());
+      if (llt_.info() == Eigen::Success) return true;
+      llt_.compute(M + kShift * scale * Matrix::Identity());
+      if (llt_.info() != Eigen::Success) return false;
+      // Any start works: one orthogonal to the smallest direction converges to another, which
+      // is lifted in turn, and the smallest is found in a later round. The last call's
+      // direction (the 200 Hz step's J barely moves between calls) needs about six iterations
+      // on the scenarios, against eleven from scratch.
+      TaskVector x = found < num_warm_ ? TaskVector(warm_.col(found)) : TaskVector::LinSpaced(1.0, 2.0).normalized();
+      double rho = 0.0;
+      bool converged = false;
+      for (int iteration = 0; iteration < kMaxIterations && !converged; ++iteration) {
+        SolveInPlace(llt_.matrixLLT(), x);
+        x.normalize();
+        const TaskVector Mx = M.lazyProduct(x);
+        rho = x.dot(Mx);
+        converged = (Mx - rho * x).norm() <= kTolerance * scale;
+      }
+      if (!converged) return false;
+      warm_.col(found) = x;
+      num_warm_ = std::max(num_warm_, found + 1);
+      const double sigma2 = std::max(0.0, rho);
+      if (sigma2 < eps2) {
+        damped.noalias() += (max2 * (1.0 - sigma2 / eps2)) * x * x.transpose();
+        ++num_damped_;
+      }
+      M.noalias() += scale * x * x.transpose();
+    }
+    return true;
+  }
+
+  // x = (L L^T)^-1 x with L the lower triangle of `llt` (Eigen's own solve is not inlined, and
+  // the iteration above is mostly this).
+  static void SolveInPlace(const Matrix& llt, TaskVector& x) {
+    for (int i = 0; i < Rows; ++i) {
+      double v = x[i];
+      for (int j = 0; j < i; ++j) v -= llt(i, j) * x[j];
+      x[i] = v / llt(i, i);
+    }
+    for (int i = Rows - 1; i >= 0; --i) {
+      double v = x[i];
+      for (int j = i + 1; j < Rows; ++j) v -= llt(j, i) * x[j];
+      x[i] = v / llt(i, i);
+    }
+  }
+
   Eigen::Matrix<double, Eigen::Dynamic, Rows, 0, kMaxJoints, Rows> WinvJt_;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, Rows, Rows>> solver_;
-  Eigen::Matrix<double, Rows, Rows> inverse_;
+  Eigen::LLT<Matrix> llt_;
+  Eigen::SelfAdjointEigenSolver<Matrix> solver_;
+  Matrix inverse_;
+  Matrix warm_ = Matrix::Zero();  // directions FindDampedDirections found last, in order
+  int num_warm_ = 0;
+  bool cholesky_ = false;
   int num_damped_ = 0;
-  double min_singular_value_ = 0.0;
 };
 
 // J# of m <= kMaxAvoidRows rows with per-row weights w in (0, 1]: D = diag(mu^2 / w).
