@@ -112,6 +112,7 @@ void CollisionWorld::SetLink(int s, int link) {
 void CollisionWorld::SetSegmentPose(int s, const Eigen::Isometry3d& X_LS) {
   assert(s >= 0 && s < num_segments());
   segments_[static_cast<size_t>(s)].X_LS = X_LS;
+  segments_[static_cast<size_t>(s)].X_LS_identity = X_LS.matrix() == Eigen::Matrix4d::Identity();
 }
 
 void CollisionWorld::SetSegmentVelocity(int s, const Eigen::Vector3d& v_L, const Eigen::Vector3d& w_L) {
@@ -143,7 +144,10 @@ void CollisionWorld::UpdatePoses(const KinematicsWorkspace& ws) {
   // Disabled segments too (it costs little), so that Distance() is current for every segment.
   for (Entry& e : segments_) {
     const Eigen::Isometry3d& X_WL = ws.X_WL(e.link);
-    const Eigen::Isometry3d X_WS = X_WL * e.X_LS;
+    // Most segments sit at their link's frame; the product would be X_WL exactly.
+    const Eigen::Isometry3d X_WS = e.X_LS_identity ? X_WL : X_WL * e.X_LS;
+    const Eigen::Matrix3d R_WS = X_WS.linear();
+    const Eigen::Vector3d p_WS = X_WS.translation();
     if (e.moving) {
       e.v_W = X_WL.linear() * e.v_L;
       e.w_W = X_WL.linear() * e.w_L;
@@ -154,8 +158,14 @@ void CollisionWorld::UpdatePoses(const KinematicsWorkspace& ws) {
       Primitive& p_W = primitives_W_[static_cast<size_t>(k)];
       p_W.kind = p_S.kind;
       p_W.radius = p_S.radius;
-      p_W.a = X_WS * p_S.a;
-      p_W.b = p_S.kind == Primitive::Kind::kSphere ? p_W.a : Eigen::Vector3d(X_WS * p_S.b);
+      p_W.a.noalias() = R_WS * p_S.a;
+      p_W.a += p_WS;
+      if (p_S.kind == Primitive::Kind::kSphere) {
+        p_W.b = p_W.a;
+      } else {
+        p_W.b.noalias() = R_WS * p_S.b;
+        p_W.b += p_WS;
+      }
     }
     e.bound_W.lo_W = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
     e.bound_W.hi_W = -e.bound_W.lo_W;
@@ -168,7 +178,8 @@ void CollisionWorld::UpdatePoses(const KinematicsWorkspace& ws) {
       e.bound_W.lo_W = e.bound_W.lo_W.cwiseMin(bound.lo_W);
       e.bound_W.hi_W = e.bound_W.hi_W.cwiseMax(bound.hi_W);
     }
-    e.bound_W.c_W = X_WS * e.bound_c_S;
+    e.bound_W.c_W.noalias() = R_WS * e.bound_c_S;
+    e.bound_W.c_W += p_WS;
     e.bound_W.r = e.bound_r_S;
   }
 }

@@ -141,6 +141,7 @@ class CollisionWorld {
     int count = 0;
     bool enabled = true;
     Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
+    bool X_LS_identity = true;  // X_LS is exactly the identity (the common case)
     Eigen::Vector3d v_L = Eigen::Vector3d::Zero();  // m/s, SetSegmentVelocity
     Eigen::Vector3d w_L = Eigen::Vector3d::Zero();  // rad/s
     bool moving = false;                            // v_L or w_L non-zero
@@ -156,7 +157,7 @@ class CollisionWorld {
   // overlap, and a signed distance goes below 0).
   // (Scalar code: the broad phase runs these on every pair, and Eigen's temporaries keep the
   // compiler from inlining them.)
-  static double LowerBound(const Bound& a, const Bound& b) {
+  [[gnu::always_inline]] static double LowerBound(const Bound& a, const Bound& b) {
     double max_gap = 0.0, gap2 = 0.0, c2 = 0.0;
     for (int i = 0; i < 3; ++i) {
       const double gap = std::max(b.lo_W[i] - a.hi_W[i], a.lo_W[i] - b.hi_W[i]);
@@ -170,7 +171,7 @@ class CollisionWorld {
   }
   // LowerBound(a, b) < limit, without square roots, the spheres first: they reject most far
   // pairs, and the boxes those the spheres cannot.
-  static bool BoundBelow(const Bound& a, const Bound& b, double limit) {
+  [[gnu::always_inline]] static bool BoundBelow(const Bound& a, const Bound& b, double limit) {
     const double l = limit + 1e-9;
     const double s = l + a.r + b.r;  // the sphere bound is below limit iff |c_a - c_b| < s
     if (!(s > 0.0)) return false;
