@@ -180,7 +180,12 @@ const StepResult& Controller::Step(const Eigen::Ref<const Eigen::VectorXd>& q) {
   UpdateTargets();
   UpdateGazeCapsules();
   world_.UpdatePoses(kinematics_);
-  world_.Evaluate(config_.d_safe, report_, config_.safety_filter ? config_.d_a : -kInf);
+  // near(): the pairs below d_safe, for multi-pair's xi_ca. Paper mode's xi_ca acts on the
+  // closest pair alone, so it needs near() only for the yellow pairs (d <= d_a), and the broad
+  // phase then skips every pair farther than d_a.
+  const double near_threshold =
+      config_.mode == AvoidanceMode::kPaper ? std::nextafter(config_.d_a, kInf) : config_.d_safe;
+  world_.Evaluate(near_threshold, report_, config_.safety_filter ? config_.d_a : -kInf);
   UpdateContactGoals();
   SelectPairs();
 
