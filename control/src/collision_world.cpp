@@ -198,9 +198,10 @@ SegmentDistance CollisionWorld::Distance(int a, int b) const {
   best.link_a = ea.link;
   best.link_b = eb.link;
   best.distance = std::numeric_limits<double>::infinity();
-  auto evaluate = [&](int i, int k) {
-    const SignedDistance d =
-        PrimitiveDistance(primitives_W_[static_cast<size_t>(i)], primitives_W_[static_cast<size_t>(k)]);
+  auto distance = [&](int i, int k) {
+    return PrimitiveDistance(primitives_W_[static_cast<size_t>(i)], primitives_W_[static_cast<size_t>(k)]);
+  };
+  auto take = [&](const SignedDistance& d) {
     best.distance = d.distance;
     best.p_WA = d.p_A;
     best.p_WB = d.p_B;
@@ -208,7 +209,7 @@ SegmentDistance CollisionWorld::Distance(int a, int b) const {
   };
   if (ea.count == 0 || eb.count == 0) return best;
   if (ea.count == 1 && eb.count == 1) {
-    evaluate(ea.first, eb.first);
+    take(distance(ea.first, eb.first));
     return best;
   }
   // Multi-primitive segments (a fitted torso against a fitted arm: a dozen primitive pairs):
@@ -230,7 +231,7 @@ SegmentDistance CollisionWorld::Distance(int a, int b) const {
       }
     }
   }
-  evaluate(seed_i, seed_k);
+  take(distance(seed_i, seed_k));
   const int count_b = eb.count;
   const int seed_order = (seed_i - ea.first) * count_b + (seed_k - eb.first);
   int best_order = seed_order;
@@ -239,13 +240,9 @@ SegmentDistance CollisionWorld::Distance(int a, int b) const {
     for (int k = eb.first; k < eb.first + eb.count; ++k) {
       const int o = (i - ea.first) * count_b + (k - eb.first);
       if (o == seed_order || !BoundBelow(bi, bounds_W_[static_cast<size_t>(k)], best.distance)) continue;
-      const SignedDistance d =
-          PrimitiveDistance(primitives_W_[static_cast<size_t>(i)], primitives_W_[static_cast<size_t>(k)]);
+      const SignedDistance d = distance(i, k);
       if (d.distance < best.distance || (d.distance == best.distance && o < best_order)) {
-        best.distance = d.distance;
-        best.p_WA = d.p_A;
-        best.p_WB = d.p_B;
-        best.nhat_BA_W = d.nhat_BA;
+        take(d);
         best_order = o;
       }
     }
@@ -321,10 +318,11 @@ void CollisionWorld::Evaluate(std::span<const SegmentPair> pairs, double thresho
     const SegmentPair& pair = pairs[i];
     const Entry& ea = segments_[static_cast<size_t>(pair.a)];
     const Entry& eb = segments_[static_cast<size_t>(pair.b)];
-    if (!ea.enabled || !eb.enabled || BoundBelow(ea.bound_W, eb.bound_W, cut)) continue;
-    const double bound = LowerBound(ea.bound_W, eb.bound_W);
     const double best = report.closest.distance;
-    if (bound > best || (bound == best && i > closest_index)) continue;
+    if (!ea.enabled || !eb.enabled || BoundBelow(ea.bound_W, eb.bound_W, cut) ||
+        !BoundBelow(ea.bound_W, eb.bound_W, best)) {
+      continue;
+    }
     const SegmentDistance d = Distance(pair.a, pair.b);
     if (d.distance < best || (d.distance == best && i < closest_index)) {
       report.closest = d;

@@ -9,7 +9,6 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <cmath>
 #include <limits>
 #include <span>
 #include <string>
@@ -152,25 +151,13 @@ class CollisionWorld {
     double bound_r_S = 0.0;
     Bound bound_W = {};  // that sphere and the primitives' box, as of the last UpdatePoses
   };
-  // 1 nm less than the larger of the spheres' and the boxes' distances: rounding never lets a
-  // bound exceed the exact distance. Overlapping boxes bound nothing (the primitives may
-  // overlap, and a signed distance goes below 0).
-  // (Scalar code: the broad phase runs these on every pair, and Eigen's temporaries keep the
-  // compiler from inlining them.)
-  [[gnu::always_inline]] static double LowerBound(const Bound& a, const Bound& b) {
-    double max_gap = 0.0, gap2 = 0.0, c2 = 0.0;
-    for (int i = 0; i < 3; ++i) {
-      const double gap = std::max(b.lo_W[i] - a.hi_W[i], a.lo_W[i] - b.hi_W[i]);
-      max_gap = std::max(max_gap, gap);
-      if (gap > 0.0) gap2 += gap * gap;
-      const double dc = a.c_W[i] - b.c_W[i];
-      c2 += dc * dc;
-    }
-    const double sphere = std::sqrt(c2) - a.r - b.r;
-    return (max_gap > 0.0 ? std::max(sphere, std::sqrt(gap2)) : sphere) - 1e-9;
-  }
-  // LowerBound(a, b) < limit, without square roots, the spheres first: they reject most far
-  // pairs, and the boxes those the spheres cannot.
+  // Whether the bound on the distance of a's and b's primitives is below `limit`: 1 nm less than
+  // the larger of the spheres' and the boxes' distances (rounding never lets a bound exceed the
+  // exact distance, so a pair the bound skips could not even tie). Overlapping boxes bound
+  // nothing (the primitives may overlap, and a signed distance goes below 0). No square roots,
+  // the spheres first: they reject most far pairs, and the boxes those the spheres cannot.
+  // (Scalar code: the broad phase runs this on every pair, and Eigen's temporaries keep the
+  // compiler from inlining it.)
   [[gnu::always_inline]] static bool BoundBelow(const Bound& a, const Bound& b, double limit) {
     const double l = limit + 1e-9;
     const double s = l + a.r + b.r;  // the sphere bound is below limit iff |c_a - c_b| < s
