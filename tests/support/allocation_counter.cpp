@@ -5,6 +5,7 @@
 #include "support/allocation_counter.h"
 
 #include <cstddef>
+#include <cstdlib>
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define POINTGUARD_SANITIZER_ALLOCATOR 1
@@ -22,7 +23,10 @@ thread_local std::int64_t t_allocations = 0;  // trivial: no allocation on first
 #include <sanitizer/allocator_interface.h>
 namespace {
 void CountingHook(const volatile void*, std::size_t) { ++t_allocations; }
-[[maybe_unused]] const int kHookInstalled = __sanitizer_install_malloc_and_free_hooks(CountingHook, nullptr);
+void IgnoreFree(const volatile void*) {}
+// Both hooks or none: the sanitizer refuses a null free hook (and returns 0), which left the
+// counter at zero under ASan and TSan until the counter's own self-tests caught it.
+const int kHookInstalled = __sanitizer_install_malloc_and_free_hooks(CountingHook, IgnoreFree);
 }  // namespace
 #else
 extern "C" {
@@ -46,5 +50,10 @@ void* realloc(void* pointer, std::size_t size) noexcept {
 #endif
 
 namespace pointguard::testing {
-std::int64_t ThreadAllocations() { return t_allocations; }
+std::int64_t ThreadAllocations() {
+#if defined(POINTGUARD_SANITIZER_ALLOCATOR)
+  if (kHookInstalled == 0) std::abort();  // a counter that cannot count would pass every test
+#endif
+  return t_allocations;
+}
 }  // namespace pointguard::testing

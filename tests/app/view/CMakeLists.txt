@@ -2,7 +2,7 @@
 # the URDF in urdfdom, and view.html in headless Chromium.
 pkg_check_modules(urdfdom REQUIRED IMPORTED_TARGET urdfdom)
 file(GLOB POINTGUARD_VIEW_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-pointguard_add_gtest(view_tests SOURCES ${POINTGUARD_VIEW_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/thread_allocations.cpp
+pointguard_add_gtest(view_tests SOURCES ${POINTGUARD_VIEW_TESTS} ALLOCATION_COUNTER
   LIBS pointguard::app PkgConfig::urdfdom PCH <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp> <nlohmann/json.hpp>)
 
 # view.html of runs, opened by Debian's Chromium (tools/debian-packages.txt). Each run, its page

@@ -12,7 +12,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "app/dds_test_support.h"
-#include "app/view/thread_allocations.h"
+#include "support/allocation_counter.h"
 #include "pointguard/app/dds/endpoints.h"
 #include "pointguard/app/dds/visualization_publisher.h"
 #include "pointguard/control/controller.h"
@@ -304,12 +304,12 @@ TEST(VisualizationTopics, APushNeverAllocatesOrWaits) {
   const auto publisher = MakeVisualizationPublisher(participant, controller, std::nullopt);
   VisualizationSample sample;
   const Eigen::VectorXd q = model.rest_configuration();
-  const std::int64_t before = view::testing::ThreadAllocations();
+  const std::int64_t before = pointguard::testing::ThreadAllocations();
   for (int i = 0; i < 2000; ++i) {
     FillVisualization(controller, q, i, {}, &sample);
     publisher->PushState(sample);
   }
-  EXPECT_EQ(view::testing::ThreadAllocations() - before, 0) << "the control thread's hand-off allocated";
+  EXPECT_EQ(pointguard::testing::ThreadAllocations() - before, 0) << "the control thread's hand-off allocated";
   EXPECT_EQ(publisher->stats().states_pushed, 2000u);
 }
 
