@@ -45,12 +45,15 @@ struct CaptureItem {
 struct RealtimeRun {
   RealtimeRun(RunSetup& s_in, ClosedLoop& loop_in, Recorder& rec_in, DdsBridge& bridge_in, std::int64_t t0_in)
       : s(s_in), loop(loop_in), rec(rec_in), bridge(bridge_in), t0(t0_in), n(s_in.model.num_joints()),
-        period_ns(static_cast<std::int64_t>(std::llround(s_in.config.controller.dt * 1e9))) {}
+        period_ns(static_cast<std::int64_t>(std::llround(s_in.config.controller.dt * 1e9))) {
+    // Here, before the threads start: once the control thread runs, the controller's state is
+    // its alone (capture reading result() there was a data race that TSan found).
+    start_snapshot.Set(t0, s.q0, loop.controller().result());
+  }
 
   // Capture: renders (sim) at the camera rate from the latest robot state, or reads frames.
   void Capture() {
-    RobotSnapshot latest;
-    latest.Set(t0, s.q0, loop.controller().result());
+    RobotSnapshot latest = start_snapshot;
     const auto drain = [&] {
       RobotSnapshot snap;
       while (robot_queue.TryPop(&snap)) latest = snap;
@@ -144,6 +147,7 @@ struct RealtimeRun {
   const int n;
   const std::int64_t period_ns;
   SteadyClock clock;
+  RobotSnapshot start_snapshot;  // the robot as the run starts, for capture's first frames
   SpscQueue<RobotSnapshot> robot_queue{256};
   SpscQueue<CaptureItem> frame_queue{2};
   SpscQueue<TargetHandoff> handoff_queue{16};
