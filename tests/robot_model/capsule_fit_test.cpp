@@ -161,5 +161,19 @@ TEST(Mesh, AMissingOrEmptyMeshNamesTheFile) {
   }
 }
 
+// A vertex assimp reads as inf or NaN would make every fit and distance after it meaningless.
+TEST(Mesh, ANonFiniteVertexIsAnErrorNamingTheVertex) {
+  pointguard::testing::ScratchDir dir;
+  const auto file = dir.Write("spike.obj", "v 0 0 0\nv 1 0 0\nv 0 1e999 0\nf 1 2 3\n");
+  try {
+    LoadMesh(file);
+    FAIL() << "expected MeshError";
+  } catch (const MeshError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("spike.obj"), std::string::npos) << what;
+    EXPECT_NE(what.find("vertex 2 is not finite"), std::string::npos) << what;
+  }
+}
+
 }  // namespace
 }  // namespace pointguard::robot_model

@@ -4,6 +4,8 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <sstream>
+
 namespace pointguard::robot_model {
 namespace {
 
@@ -34,13 +36,23 @@ Mesh LoadMesh(const std::filesystem::path& file) {
   Assimp::Importer importer;
   // DAE files carry their unit and up axis; assimp applies both to the node transforms, so
   // every format arrives in metres in the file's frame as URDF expects.
-  const aiScene* scene = importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  // ValidateDataStructure: assimp's own check that face indices stay inside their mesh, so a
+  // malformed file is an error here rather than an out-of-range index in the fit.
+  const aiScene* scene = importer.ReadFile(
+      file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_ValidateDataStructure);
   if (scene == nullptr || scene->mRootNode == nullptr) {
     throw MeshError(file.string() + ": cannot read the mesh (" + importer.GetErrorString() + ")");
   }
   Mesh mesh;
   Collect(*scene, *scene->mRootNode, aiMatrix4x4(), mesh);
   if (mesh.vertices.empty()) throw MeshError(file.string() + ": the mesh has no vertices");
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    if (!mesh.vertices[v].allFinite()) {
+      std::ostringstream what;
+      what << file.string() << ": vertex " << v << " is not finite (" << mesh.vertices[v].transpose() << ")";
+      throw MeshError(what.str());
+    }
+  }
   return mesh;
 }
 
