@@ -4,9 +4,10 @@
 #   POINTGUARD_FUZZ=ON (clang; `make asan` and `make fuzz` build it): libFuzzer binaries, and
 #     ctest fuzz.<name>.smoke runs each for POINTGUARD_FUZZ_SMOKE_SECONDS on a scratch copy of
 #     its corpus, after replaying its regressions.
-#   otherwise (gcc): the same entry points under replay_main.cpp; ctest fuzz.<name>.replay runs
-#     every seed and regression once.
-set(POINTGUARD_FUZZ_SMOKE_SECONDS 5 CACHE STRING "seconds of libFuzzer per target in the ctest smoke run")
+#   otherwise (gcc, `make test`): the same entry points under replay_main.cpp; ctest
+#     fuzz.<name>.replay runs every seed and regression once, then mutants of them for
+#     POINTGUARD_FUZZ_SMOKE_SECONDS (no coverage guidance, no sanitizer: crashes and hangs).
+set(POINTGUARD_FUZZ_SMOKE_SECONDS 10 CACHE STRING "seconds of fuzzing per target in the ctest smoke run")
 
 # pointguard_add_fuzz(NAME LIBS ...)
 function(pointguard_add_fuzz name)
@@ -35,8 +36,8 @@ function(pointguard_add_fuzz name)
                      ${POINTGUARD_FUZZ_SMOKE_SECONDS})
     set_tests_properties(fuzz.${name}.smoke PROPERTIES LABELS fuzz TIMEOUT 300)
   elseif(EXISTS ${corpus})  # the DDS seeds come from fuzz_write_dds_seeds (below)
-    add_test(NAME fuzz.${name}.replay COMMAND ${target} ${replayed})
-    set_tests_properties(fuzz.${name}.replay PROPERTIES LABELS fuzz ENVIRONMENT "${POINTGUARD_TEST_ENV}")
+    add_test(NAME fuzz.${name}.replay COMMAND ${target} --mutate-seconds ${POINTGUARD_FUZZ_SMOKE_SECONDS} ${replayed})
+    set_tests_properties(fuzz.${name}.replay PROPERTIES LABELS fuzz TIMEOUT 300 ENVIRONMENT "${POINTGUARD_TEST_ENV}")
   endif()
 endfunction()
 
@@ -49,6 +50,9 @@ pointguard_add_fuzz(run_config LIBS pointguard::app)
 pointguard_add_fuzz(scenario LIBS pointguard::robot_sim)
 pointguard_add_fuzz(robot_model LIBS pointguard::robot_sim)
 pointguard_add_fuzz(robot_file LIBS pointguard::robot_model)
+pointguard_add_fuzz(srdf LIBS pointguard::robot_model)
+pointguard_add_fuzz(mesh LIBS pointguard::robot_model)
+pointguard_add_fuzz(urdf_import LIBS pointguard::robot_model)
 pointguard_add_fuzz(dds_targets LIBS pointguard::app)
 pointguard_add_fuzz(dds_command LIBS pointguard::app)
 pointguard_add_fuzz(dds_joint_state LIBS pointguard::app)

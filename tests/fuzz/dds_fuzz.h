@@ -5,7 +5,12 @@
 // holds), decoded by the reader's code (wire_decode.h) and passed through the input gate.
 // That is Cyclone's receive path without the network (ddsi serdata_default: from_ser
 // normalises, to_sample reads).
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
@@ -18,6 +23,38 @@
 #include "pointguard/app/dds/wire_decode.h"
 
 namespace pointguard::fuzz {
+
+// `size` bytes that end at an inaccessible page, after a canary.
+class GuardedBytes {
+ public:
+  explicit GuardedBytes(std::size_t size) : size_(size) {
+    const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+    pages_ = (size + kCanary + page - 1) / page * page;
+    base_ = static_cast<unsigned char*>(::mmap(nullptr, pages_ + page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0));
+    if (base_ == MAP_FAILED || ::mprotect(base_ + pages_, page, PROT_NONE) != 0) std::abort();
+    data_ = base_ + pages_ - size;
+    std::memset(data_ - kCanary, 0xa5, kCanary);
+  }
+  ~GuardedBytes() { ::munmap(base_, pages_ + static_cast<std::size_t>(::sysconf(_SC_PAGESIZE))); }
+  GuardedBytes(const GuardedBytes&) = delete;
+  GuardedBytes& operator=(const GuardedBytes&) = delete;
+  char* data() { return reinterpret_cast<char*>(data_); }
+  void CheckCanary(const char* who) const {
+    for (std::size_t i = 1; i <= kCanary; ++i) {
+      if (data_[-static_cast<std::ptrdiff_t>(i)] != 0xa5) {
+        std::fprintf(stderr, "%s wrote before the %zu-byte payload\n", who, size_);
+        std::abort();
+      }
+    }
+  }
+
+ private:
+  static constexpr std::size_t kCanary = 64;
+  std::size_t size_;
+  std::size_t pages_ = 0;
+  unsigned char* base_ = nullptr;
+  unsigned char* data_ = nullptr;
+};
 
 // Runs `use(sample)` on a sample that made it through decoding.
 template <typename Sample, typename Use>
@@ -32,14 +69,40 @@ void ReceiveCdr(const std::uint8_t* data, std::size_t size, std::vector<std::str
   const bool bswap = little_endian != (__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__);
   const std::uint32_t xcdr = id >= 6 ? 2u : 1u;  // XCDR version (q_protocol.h CDR_ENC_VERSION_*)
   const dds_topic_descriptor_t* descriptor = app::dds::TopicDescriptor<Sample>();
-  // The payload in its own allocation, so that ASan sees any read past its end.
-  const std::uint32_t payload = static_cast<std::uint32_t>(size - 4);
-  std::vector<char> buffer(data + 4, data + size);
+  // Cyclone (libddsc) is not instrumented, so ASan sees none of its reads and writes. The
+  // payload ends where an inaccessible page begins, so reading or writing past its end faults,
+  // and a canary before it and after the message struct catch writes outside them. As on the
+  // wire, the payload fills whole 4-byte units and the options' low two bits count the padding
+  // at its end, which the normaliser is not given (serdata_default's from_ser): Cyclone's
+  // reader may read into that padding, which is inside the buffer it received.
+  //
+  // Finding (Cyclone 0.10.2, Debian's): on XCDR2 samples the normaliser accepts, dds_stream_read
+  // can read up to 4 bytes past the normalised size (regressions/dds_command/
+  // cyclone-xcdr2-overread-*). It cannot be fixed here; the guard page sits 4 bytes further for
+  // XCDR2 so that the campaign goes on looking for anything worse.
+  constexpr std::uint32_t kKnownXcdr2Overread = 4;
+  const std::uint32_t received = static_cast<std::uint32_t>(size - 4);
+  const std::uint32_t pad = data[3] & 3u;
+  if (pad > received) return;
+  const std::uint32_t payload = received - pad;
+  GuardedBytes buffer(((received + 3u) & ~3u) + (xcdr == 2 ? kKnownXcdr2Overread : 0u));
+  std::memcpy(buffer.data(), data + 4, received);
   std::uint32_t offset = 0;
-  if (dds_stream_normalize_data(buffer.data(), &offset, payload, bswap, xcdr, descriptor->m_ops) == nullptr) return;
-  void* message = std::calloc(1, descriptor->m_size);
+  const bool normalised = dds_stream_normalize_data(buffer.data(), &offset, payload, bswap, xcdr, descriptor->m_ops) != nullptr;
+  buffer.CheckCanary("dds_stream_normalize_data");
+  if (!normalised) return;
+  constexpr std::size_t kCanary = 64;
+  auto* message = static_cast<unsigned char*>(std::calloc(1, descriptor->m_size + kCanary));
+  std::memset(message + descriptor->m_size, 0xa5, kCanary);
   dds_istream_t is{reinterpret_cast<const unsigned char*>(buffer.data()), payload, 0, xcdr};
-  dds_stream_read(&is, static_cast<char*>(message), descriptor->m_ops);
+  dds_stream_read(&is, reinterpret_cast<char*>(message), descriptor->m_ops);
+  buffer.CheckCanary("dds_stream_read");
+  for (std::size_t i = 0; i < kCanary; ++i) {
+    if (message[descriptor->m_size + i] != 0xa5) {
+      std::fprintf(stderr, "dds_stream_read wrote past the %u-byte sample\n", descriptor->m_size);
+      std::abort();
+    }
+  }
   Sample sample{};
   if (app::dds::DecodeMessage<Sample>(message, &sample, names)) use(sample);
   dds_stream_free_sample(message, descriptor->m_ops);

@@ -1,7 +1,6 @@
 // `--model ROBOT.yaml` for a URDF robot: the robot file beside a URDF (hands, camera, gaze,
-// locked joints, overrides), read into a RobotFile. The import that follows (URDF, SRDF, meshes,
-// capsule fits) reads the files the robot file names; it is tested on TALOS and on generated
-// URDFs in tests/robot_model, and is too slow per input (mesh fits) for a fuzzer.
+// locked joints, overrides), read into a RobotFile. The files it names have their own targets:
+// urdf_import (the URDF under a fixed robot file), srdf, mesh (assimp and the capsule fit).
 #include <exception>
 
 #include "fuzz_support.h"
