@@ -16,7 +16,7 @@ add_library(pointguard::app ALIAS pointguard_app)
 target_include_directories(pointguard_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pointguard_app
   PUBLIC pointguard::runtime CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE pointguard::warnings PkgConfig::libdeflate)  # libdeflate: the plots' PNG encoder
+  PRIVATE pointguard::warnings)
 pointguard_precompile_headers(pointguard_app <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp> <nlohmann/json.hpp>)
 foreach(lib control calibration datasets perception robot_sim robot_model)
   if(TARGET pointguard::${lib})

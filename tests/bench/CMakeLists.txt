@@ -18,3 +18,4 @@ target_include_directories(bench_urdf_kinematics PRIVATE ${orocos_kdl_INCLUDE_DI
 pkg_check_modules(spng REQUIRED IMPORTED_TARGET spng)
 pkg_check_modules(libpng REQUIRED IMPORTED_TARGET libpng)
 target_link_libraries(bench_png_decode PRIVATE PkgConfig::spng PkgConfig::libpng)
+target_link_libraries(bench_plot PRIVATE PkgConfig::spng)  # its encoder beside WritePng's

@@ -1,18 +1,21 @@
 // The run plots' costs, side by side in one run, on a figure shaped like a 60 s run's Fig. 7
 // (three panels of 12000 points each):
 //   render          RenderFigure (dense series thinned per pixel column before drawing)
-//   png_opencv_l6   cv::imencode at zlib level 6 with libpng's adaptive filters, for reference
-//   png_pointguard  EncodeBgrPng: None/Sub/Up per row, libdeflate level 6 (WritePng's encoder)
+//   png_opencv_l6   cv::imencode at zlib level 6 with libpng's adaptive filters (WritePng's encoder)
+//   png_libspng_l6  libspng's encoder at zlib level 6 with its default filter choice, from the
+//                   BGR image (the RGB conversion is part of its cost, as it would be in WritePng)
 // The counter `bytes` is the encoded size.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <spng.h>
 
 #include "pointguard/app/plot/figure.h"
-#include "pointguard/app/plot/png_encoder.h"
 
 namespace {
 
@@ -50,19 +53,34 @@ void BM_PngOpenCvLevel6(benchmark::State& state) {
   state.counters["bytes"] = static_cast<double>(png.size());
 }
 
-void BM_PngPointguard(benchmark::State& state) {
+void BM_PngLibspngLevel6(benchmark::State& state) {
   const cv::Mat image = RenderFigure(RunLikeFigure());
-  std::vector<std::uint8_t> png;
+  cv::Mat rgb;
+  std::size_t bytes = 0;
   for (auto _ : state) {
-    png = EncodeBgrPng(image);
-    benchmark::DoNotOptimize(png.data());
+    cv::cvtColor(image, rgb, cv::COLOR_BGR2RGB);
+    spng_ctx* ctx = spng_ctx_new(SPNG_CTX_ENCODER);
+    spng_set_option(ctx, SPNG_ENCODE_TO_BUFFER, 1);
+    spng_set_option(ctx, SPNG_IMG_COMPRESSION_LEVEL, 6);
+    spng_ihdr ihdr{};
+    ihdr.width = static_cast<std::uint32_t>(rgb.cols);
+    ihdr.height = static_cast<std::uint32_t>(rgb.rows);
+    ihdr.bit_depth = 8;
+    ihdr.color_type = SPNG_COLOR_TYPE_TRUECOLOR;
+    spng_set_ihdr(ctx, &ihdr);
+    int error = spng_encode_image(ctx, rgb.data, rgb.total() * rgb.elemSize(), SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE);
+    void* png = error == 0 ? spng_get_png_buffer(ctx, &bytes, &error) : nullptr;
+    if (png == nullptr) state.SkipWithError(spng_strerror(error));
+    benchmark::DoNotOptimize(png);
+    std::free(png);
+    spng_ctx_free(ctx);
   }
-  state.counters["bytes"] = static_cast<double>(png.size());
+  state.counters["bytes"] = static_cast<double>(bytes);
 }
 
 BENCHMARK(BM_Render)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PngOpenCvLevel6)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PngPointguard)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PngLibspngLevel6)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -3,14 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "pointguard/app/plot/png_encoder.h"
 
 namespace pointguard::app {
 namespace {
@@ -458,22 +456,16 @@ cv::Mat RenderFigure(const Figure& figure) {
   return canvas;
 }
 
+// OpenCV's encoder (libpng, zlib level 6). The hand-written one it replaced was 2.4x faster
+// (24 vs 59 ms a figure, bench_plot), but a run writes three figures: 0.1 s of a 3.6 s run.
 void WritePng(const std::string& path, const cv::Mat& image) {
-  if (image.type() != CV_8UC3) {
-    bool written = false;
-    try {
-      written = cv::imwrite(path, image, {cv::IMWRITE_PNG_COMPRESSION, 6});
-    } catch (const cv::Exception& e) {
-      throw std::runtime_error(path + ": cannot write PNG: " + e.what());
-    }
-    if (!written) throw std::runtime_error(path + ": cannot write PNG (is the directory there?)");
-    return;
+  bool written = false;
+  try {
+    written = cv::imwrite(path, image, {cv::IMWRITE_PNG_COMPRESSION, 6});
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(path + ": cannot write PNG: " + e.what());
   }
-  const std::vector<std::uint8_t> png = EncodeBgrPng(image);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-  out.close();
-  if (!out) throw std::runtime_error(path + ": cannot write PNG (is the directory there?)");
+  if (!written) throw std::runtime_error(path + ": cannot write PNG (is the directory there?)");
 }
 
 }  // namespace pointguard::app
