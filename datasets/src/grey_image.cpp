@@ -236,9 +236,10 @@ void UnfilterPaeth8(const std::uint8_t* const x[8], const std::uint8_t* up, std:
 #endif
 
 // The direct path; false means "not a file it takes" and sends the file to OpenCV.
+constexpr std::uint8_t kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+
 bool DecodeGreyPng(std::span<const std::uint8_t> f, Scratch& s, cv::Mat& image) {
-  static constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (f.size() < 8 + 25 || std::memcmp(f.data(), kSignature, 8) != 0) return false;
+  if (f.size() < 8 + 25 || std::memcmp(f.data(), kPngSignature, 8) != 0) return false;
   std::uint32_t width = 0, height = 0;
   bool seen_header = false, seen_end = false;
   s.idat.clear();
@@ -337,9 +338,28 @@ bool DecodeGreyPng(std::span<const std::uint8_t> f, Scratch& s, cv::Mat& image) 
 
 }  // namespace
 
+// A PNG chunk, before IEND, whose length runs past the end of the file. libpng allocates and
+// zeroes the claimed length before it finds the end: through OpenCV, a 120-byte file with a
+// 2 GB tEXt chunk cost 2 GB and 9 s (found by fuzz.png_decode). Such a file is truncated or
+// corrupt and OpenCV refuses it in the end too, so it is refused here without that cost.
+bool PngClaimsMoreThanItHolds(std::span<const std::uint8_t> f) {
+  if (f.size() < 8 || std::memcmp(f.data(), kPngSignature, 8) != 0) return false;
+  for (std::size_t at = 8; at + 8 <= f.size();) {
+    const std::uint32_t length = BigEndian32(&f[at]);
+    if (length > f.size() - at - 8) return true;
+    if (std::memcmp(&f[at + 4], "IEND", 4) == 0) return false;
+    at += 12 + static_cast<std::size_t>(length);
+  }
+  return false;
+}
+
 bool DecodeGreyImage(std::span<const std::uint8_t> bytes, cv::Mat& image) {
   thread_local Scratch scratch;
   if (scratch.inflater && DecodeGreyPng(bytes, scratch, image)) return true;
+  if (PngClaimsMoreThanItHolds(bytes)) {
+    image.release();
+    return false;
+  }
   try {
     // imdecode takes a Mat; this one only views the bytes (OpenCV does not write to it).
     const cv::Mat view(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<std::uint8_t*>(bytes.data()));

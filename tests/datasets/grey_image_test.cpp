@@ -193,6 +193,20 @@ TEST(GreyImage, DamagedFilesDecodeAsOpenCvDecodesThemAndMissingFilesFail) {
   EXPECT_TRUE(image.empty());
 }
 
+// fuzz.png_decode's finding: a tEXt chunk claiming 2 GB in a 120-byte file, which libpng
+// (through OpenCV) allocated and zeroed before it found the end. It is refused, as OpenCV
+// refuses it in the end.
+TEST(GreyImage, AChunkClaimingMoreThanTheFileHoldsIsRefused) {
+  const testing::ScratchDir dir;
+  Bytes png = EncodePng(Noise(4, 5, 3), [](int) { return 0; }, 6, 1 << 20);
+  const Bytes text = {0x78, 0x00, 0x00, 0x13, 't', 'E', 'X', 't', 'S', 'o', 'f', 't'};
+  png.insert(png.begin() + 8 + 25, text.begin(), text.end());  // after IHDR
+  WriteBytes(dir.path() / "claims_2gb.png", png);
+  cv::Mat image(4, 4, CV_8UC1, cv::Scalar(9));
+  EXPECT_FALSE(ReadGreyImage(dir.path() / "claims_2gb.png", image));
+  EXPECT_TRUE(image.empty());
+}
+
 TEST(GreyImage, DecodesIntoTheCallersBufferUnlessItIsShared) {
   const testing::ScratchDir dir;
   const fs::path a = dir.path() / "a.png", b = dir.path() / "b.png";

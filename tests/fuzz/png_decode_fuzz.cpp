@@ -22,6 +22,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 8 || std::memcmp(data, kSignature, 8) != 0) return -1;
   cv::Mat ours;
   const bool ok = pointguard::datasets::DecodeGreyImage({data, size}, ours);
+  // Refused before OpenCV, which would allocate the claimed size (regressions/png_decode).
+  if (!ok && pointguard::datasets::PngClaimsMoreThanItHolds({data, size})) return 0;
   cv::Mat reference;
   try {
     reference = cv::imdecode(cv::Mat(1, static_cast<int>(size), CV_8UC1, const_cast<std::uint8_t*>(data)),

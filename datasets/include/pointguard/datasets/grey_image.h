@@ -25,4 +25,9 @@ bool ReadGreyImage(const std::filesystem::path& path, cv::Mat& image);
 // The same on a file's bytes in memory (the fuzz target's entry point).
 bool DecodeGreyImage(std::span<const std::uint8_t> bytes, cv::Mat& image);
 
+// True for a PNG with a chunk, before IEND, that claims more bytes than the file holds:
+// truncated or corrupt, refused by DecodeGreyImage before OpenCV (libpng would allocate and
+// zero the claimed length first).
+bool PngClaimsMoreThanItHolds(std::span<const std::uint8_t> bytes);
+
 }  // namespace pointguard::datasets
