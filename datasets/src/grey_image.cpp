@@ -235,9 +235,9 @@ void UnfilterPaeth8(const std::uint8_t* const x[8], const std::uint8_t* up, std:
 }
 #endif
 
-// The direct path; false means "not a file it takes" and sends the file to OpenCV.
 constexpr std::uint8_t kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
 
+// The direct path; false means "not a file it takes" and sends the file to OpenCV.
 bool DecodeGreyPng(std::span<const std::uint8_t> f, Scratch& s, cv::Mat& image) {
   if (f.size() < 8 + 25 || std::memcmp(f.data(), kPngSignature, 8) != 0) return false;
   std::uint32_t width = 0, height = 0;
