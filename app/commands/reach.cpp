@@ -31,13 +31,13 @@ struct ReachCommandOptions {
 std::vector<control::AvoidanceMode> ParseModes(const std::string& text) {
   std::vector<control::AvoidanceMode> modes;
   if (text.empty()) return modes;
-  if (text == "all") return {control::AvoidanceMode::kMultiPair, control::AvoidanceMode::kPaper};  // the default first
+  if (text == "all") return {control::AvoidanceMode::kMultiPair, control::AvoidanceMode::kPaper, control::AvoidanceMode::kQp};  // the default first
   std::stringstream list(text);
   std::string item;
   while (std::getline(list, item, ',')) {
     control::AvoidanceMode mode{};
     if (!control::ParseAvoidanceMode(item, mode)) {
-      throw std::runtime_error("--mode: '" + item + "' is not 'paper', 'multi-pair' or 'all'");
+      throw std::runtime_error("--mode: '" + item + "' is not 'paper', 'multi-pair', 'qp' or 'all'");
     }
     if (std::find(modes.begin(), modes.end(), mode) != modes.end()) {
       throw std::runtime_error("--mode: '" + item + "' is listed twice");
@@ -93,7 +93,7 @@ const bool kRegistered = app::RegisterCommand(
           ->capture_default_str();
       cmd.add_option("--seed", o->seed, "goal k of a set uses seed + k; rerun one with --goals 1 --set SET --seed <it>")
           ->capture_default_str();
-      cmd.add_option("--mode", o->modes, "avoidance modes on the same goals: 'paper', 'multi-pair', a comma list or 'all' "
+      cmd.add_option("--mode", o->modes, "avoidance modes on the same goals: 'paper', 'multi-pair', 'qp', a comma list or 'all' "
                                           "(default: the model's mode, multi-pair)");
       cmd.add_option("--set", o->set, "draw every goal from one set")->check(CLI::IsMember({"free", "near-body"}));
       cmd.add_flag("--no-plots", o->no_plots, "do not write final_error.png");

@@ -191,6 +191,9 @@ const StepResult& Controller::Step(const Eigen::Ref<const Eigen::VectorXd>& q) {
 
   JointLimitMobility(model_, q_, base_mobility_, mobility_);
   avoid_mobility_ = mobility_.cwiseProduct(avoidance_);
+  r.qp = QpResult{};
+  FillAvoidRows();
+  BuildConstraints();
   if (gaze_task_) {
     StepTasks(task_);
   } else {
@@ -295,7 +298,10 @@ template <int Rows>
 void Controller::StepTasks(TaskSpace<Rows>& task) {
   StepResult& r = result_;
   BuildTasks(task);
-  FillAvoidRows();
+  if (config_.mode == AvoidanceMode::kQp) {
+    TaskQp(task);
+    return;
+  }
   WholeBodyMotion(task);
   ScaleToVelocityLimits(qdot_wbm_);
   if (r.f > 0.0) {
@@ -364,11 +370,10 @@ int Controller::AvoidRowOf(const SegmentDistance& pair) const {
   return -1;
 }
 
-template <int Rows>
-void Controller::WholeBodyMotion(TaskSpace<Rows>& task) {
+void Controller::NullspaceGradient(bool closest_pair_only) {
   JointCentreGradient(q_, q_centre_, controlled_, config_.alpha_jc, xi_);
-  // xi_ca for the closest pair (paper) or every pair closer than d_safe (multi-pair); a yellow
-  // pair's J_y is the row FillAvoidRows built.
+  // xi_ca for the closest pair (paper) or every pair closer than d_safe (multi-pair, qp); a
+  // yellow pair's J_y is the row FillAvoidRows built.
   auto add_collision_gradient = [&](const SegmentDistance& pair) {
     if (!(pair.distance < config_.d_safe)) return;
     const int row = AvoidRowOf(pair);
@@ -382,13 +387,34 @@ void Controller::WholeBodyMotion(TaskSpace<Rows>& task) {
     AddCollisionGradient(J_y_, pair.distance, config_.d_safe, config_.alpha_ca, config_.avoidance_damping,
                          avoid_mobility_, xi_);
   };
-  if (config_.mode == AvoidanceMode::kPaper) {
+  if (closest_pair_only) {
     if (report_.num_evaluated > 0) add_collision_gradient(report_.closest);
   } else {
     for (const SegmentDistance& pair : report_.near()) add_collision_gradient(pair);
   }
+}
+
+template <int Rows>
+void Controller::WholeBodyMotion(TaskSpace<Rows>& task) {
+  NullspaceGradient(config_.mode == AvoidanceMode::kPaper);
   WholeBodyVelocity(task, mobility_, config_.damping_epsilon, config_.max_damping, xi_, qdot_wbm_);
   result_.damped_directions = task.inverse.num_damped();
+}
+
+template <int Rows>
+void Controller::TaskQp(const TaskSpace<Rows>& task) {
+  // The metric is this tick's mobility, scaled down near a limit as in the other modes: with the
+  // joints' own mobility they ran into the box at speed (peak acceleration 500 rad/s^2 in
+  // target_inside_body, 27 with the scaled one) and reached fewer goals (83 % of 200 against 87 %).
+  StepResult& r = result_;
+  NullspaceGradient(/*closest_pair_only=*/false);
+  TaskQpObjective(task, mobility_, controlled_, xi_, config_.qp_damping, H_qp_, c_qp_);
+  r.qp = qp_.Solve(H_qp_, c_qp_, lo_, hi_, G_damper_, h_, qdot_blend_);
+  r.num_avoid_rows = 0;
+  for (int i = 0; i < static_cast<int>(G_damper_.rows()); ++i) r.num_avoid_rows += qp_.row_multiplier(i) > 0.0 ? 1 : 0;
+  r.damped_directions = 0;
+  // Not optimal (the constraints contradict each other: a pair inside d_s, q outside a limit):
+  // the safety filter takes the last iterate, as it takes the blend in the other modes.
 }
 
 template <int Rows>
@@ -428,8 +454,9 @@ void Controller::ScaleToVelocityLimits(JointVector& qdot) const {
   qdot *= scale;
 }
 
-void Controller::Filter() {
-  StepResult& r = result_;
+void Controller::BuildConstraints() {
+  // The box: velocity limits, and joint-limit dampers that let a joint cover a fraction of its
+  // distance to a limit per tick.
   const double beta_dt = config_.joint_limit_rate / config_.dt;
   for (int j = 0; j < n_; ++j) {
     if (controlled_[j] == 0.0) {
@@ -441,18 +468,20 @@ void Controller::Filter() {
     hi_[j] = std::min(v, beta_dt * (model_.upper_limits()[j] - q_[j]));
     if (lo_[j] > hi_[j]) hi_[j] = lo_[j];  // outside a limit: move back at full speed
   }
-  if (!config_.safety_filter) {
-    r.qdot = qdot_blend_.cwiseMax(lo_).cwiseMin(hi_);
-    r.filter.correction = (r.qdot - qdot_blend_).norm();
-    r.filter.active = r.filter.correction > 0.0;
+  if (!config_.safety_filter && config_.mode != AvoidanceMode::kQp) {
+    G_damper_.resize(0, n_);
+    h_.resize(0);
     return;
   }
   // Velocity dampers J_y qdot + drift >= -xi (d - d_s) / (d_a - d_s): on every avoidance row,
   // then on the yellow pairs beyond kMaxAvoidRows and the further primitive pairs of yellow
-  // segment pairs (closing one pair of capsules must not close the next).
-  const double span = config_.d_a - config_.damper_stop;
+  // segment pairs (closing one pair of capsules must not close the next). The qp mode has no
+  // virtual force to hold pairs out of the orange zone, so its dampers stop at d_b (a pair
+  // inside it is pushed back out at up to xi (d_b - d) / (d_a - d_b)).
+  const double stop = config_.mode == AvoidanceMode::kQp ? config_.d_b : config_.damper_stop;
+  const double span = config_.d_a - stop;
   auto bound = [&](double distance, double drift) {
-    return -config_.damper_speed * (distance - config_.damper_stop) / span - drift;
+    return -config_.damper_speed * (distance - stop) / span - drift;
   };
   const int extra_yellow = num_yellow_ - num_rows_;
   const int rows = std::min(kMaxDamperRows, num_yellow_ + static_cast<int>(report_.near_primitives().size()));
@@ -470,6 +499,16 @@ void Controller::Filter() {
     const double drift = pair.nhat_BA_W.dot(world_.SegmentPointVelocity(pair.segment_a, pair.p_WA) -
                                             world_.SegmentPointVelocity(pair.segment_b, pair.p_WB));
     h_[i] = bound(pair.distance, drift);
+  }
+}
+
+void Controller::Filter() {
+  StepResult& r = result_;
+  if (!config_.safety_filter) {
+    r.qdot = qdot_blend_.cwiseMax(lo_).cwiseMin(hi_);
+    r.filter.correction = (r.qdot - qdot_blend_).norm();
+    r.filter.active = r.filter.correction > 0.0;
+    return;
   }
   r.filter = FilterVelocity(qdot_blend_, mobility_, lo_, hi_, G_damper_, h_, r.qdot);
 }

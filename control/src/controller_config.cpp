@@ -40,7 +40,12 @@ std::string Broken(const ControllerConfig& c, FieldRule rule, double v) {
 }  // namespace
 
 const char* AvoidanceModeName(AvoidanceMode mode) {
-  return mode == AvoidanceMode::kPaper ? "paper" : "multi-pair";
+  switch (mode) {
+    case AvoidanceMode::kPaper: return "paper";
+    case AvoidanceMode::kMultiPair: return "multi-pair";
+    case AvoidanceMode::kQp: return "qp";
+  }
+  return "multi-pair";
 }
 
 bool ParseAvoidanceMode(std::string_view text, AvoidanceMode& mode) {
@@ -48,6 +53,8 @@ bool ParseAvoidanceMode(std::string_view text, AvoidanceMode& mode) {
     mode = AvoidanceMode::kPaper;
   } else if (text == "multi-pair") {
     mode = AvoidanceMode::kMultiPair;
+  } else if (text == "qp") {
+    mode = AvoidanceMode::kQp;
   } else {
     return false;
   }

@@ -50,11 +50,11 @@ pointguard_add_cli_test(dds_control_node_head_cameras COMMAND control-node --dur
   --head-cameras --occlusion-avoidance on --model ${PROJECT_SOURCE_DIR}/robot_sim/models/humanoid.yaml
   PASS_REGEX "control-node: ticks=[1-9][0-9]* .*invalid_steps=0")
 
-# The reaching benchmark from the command line: a small run of both modes, and bad options.
+# The reaching benchmark from the command line: a small run of every mode, and bad options.
 pointguard_add_cli_test(reach_small_run COMMAND reach --goals 2 --seed 5 --mode all --out ${PROJECT_BINARY_DIR}/test-out/reach
-  PASS_REGEX "multi-pair: success .*paper: success .*trials.csv")
+  PASS_REGEX "multi-pair: success .*paper: success .*qp: success .*trials.csv")
 pointguard_add_cli_test(reach_unknown_mode_fails COMMAND reach --goals 2 --mode fastest --out ${PROJECT_BINARY_DIR}/test-out/reach-bad
   WILL_FAIL)
 pointguard_add_cli_test(reach_unknown_mode_message COMMAND reach --goals 2 --mode fastest --out ${PROJECT_BINARY_DIR}/test-out/reach-bad
-  PASS_REGEX "--mode: 'fastest' is not 'paper', 'multi-pair' or 'all'")
+  PASS_REGEX "--mode: 'fastest' is not 'paper', 'multi-pair', 'qp' or 'all'")
 pointguard_add_cli_test(reach_zero_goals_fails COMMAND reach --goals 0 --out ${PROJECT_BINARY_DIR}/test-out/reach-bad WILL_FAIL)

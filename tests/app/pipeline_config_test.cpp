@@ -57,7 +57,7 @@ TEST(PipelineConfig, EmptyFileOverridesNothing) {
 TEST(PipelineConfig, BadValuesNameFileFieldAndValue) {
   EXPECT_EQ(ErrorOf("controller: {d_a: abc}"), "run.yaml: controller.d_a: 'abc' is not a number");
   EXPECT_EQ(ErrorOf("controller: {no_such_gain: 1}"), "run.yaml: controller.no_such_gain: unknown field");
-  EXPECT_EQ(ErrorOf("controller: {mode: fastest}"), "run.yaml: controller.mode: 'fastest' is not 'paper' or 'multi-pair'");
+  EXPECT_EQ(ErrorOf("controller: {mode: fastest}"), "run.yaml: controller.mode: 'fastest' is not 'paper', 'multi-pair' or 'qp'");
   EXPECT_EQ(ErrorOf("perception: {latency_ms: -5}"), "run.yaml: perception.latency_ms: -5 ms is not in [0, 1000]");
   EXPECT_EQ(ErrorOf("dds: {enabled: maybe}"), "run.yaml: dds.enabled: 'maybe' is not true or false");
   EXPECT_EQ(ErrorOf("sim: {duration_s: 0}"), "run.yaml: sim.duration_s: 0 s is not in (0, 3600]");

@@ -1,10 +1,10 @@
 // The full Controller::Step (forward kinematics, every pair, both controllers, blending and
-// the safety filter) in both avoidance modes, on the postures of the paper's experiments;
+// the safety filter) in the three avoidance modes, on the postures of the paper's experiments;
 // then the paper vs multi-pair smoothness comparison around closest-pair switches, side by
 // side. The same Step on TALOS (robot_sim/robots/talos/talos.yaml: 18 dof, 33 segments, 214
 // SRDF-filtered pairs), on the same scenarios scaled to its body. Goals per Step on one core:
-// the native humanoid median <= 10 us (paper mode <= 5 us) and p99 <= 50 us; TALOS median
-// <= 20 us. The paper's budget is 5 ms.
+// the native humanoid median <= 10 us (paper mode <= 5 us, qp <= 20 us) and p99 <= 50 us; TALOS
+// median <= 20 us. The paper's budget is 5 ms.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -46,9 +46,17 @@ std::vector<Eigen::VectorXd> Postures(const char* robot, const char* scenario, c
   return q;
 }
 
-// Step times (us) of the last run of each benchmark, by scenario and mode (0 paper, 1 multi-pair).
-std::map<std::string, std::array<std::vector<double>, 2>>& Samples() {
-  static std::map<std::string, std::array<std::vector<double>, 2>> samples;
+constexpr std::array kModes = {control::AvoidanceMode::kPaper, control::AvoidanceMode::kMultiPair,
+                               control::AvoidanceMode::kQp};
+constexpr std::array<const char*, 3> kModeLabels = {"paper", "multi", "qp"};
+size_t ModeIndex(control::AvoidanceMode mode) {
+  return static_cast<size_t>(std::find(kModes.begin(), kModes.end(), mode) - kModes.begin());
+}
+
+// Step times (us) of the last run of each benchmark, by scenario and mode (kModes' order).
+using ModeSamples = std::array<std::vector<double>, kModes.size()>;
+std::map<std::string, ModeSamples>& Samples() {
+  static std::map<std::string, ModeSamples> samples;
   return samples;
 }
 
@@ -80,37 +88,41 @@ void BM_Step(benchmark::State& state, const char* robot, const char* scenario, c
   state.counters["median_us"] = Quantile(samples, 0.5);
   state.counters["p99_us"] = Quantile(samples, 0.99);
   state.counters["max_us"] = Quantile(samples, 1.0);
-  Samples()[std::string(robot) + " " + scenario][mode == control::AvoidanceMode::kPaper ? 0 : 1] = std::move(samples);
+  Samples()[std::string(robot) + " " + scenario][ModeIndex(mode)] = std::move(samples);
 }
 
-// The goals, side by side for both modes: median and p99 of the wall time of one Step.
+// The goals, side by side for the three modes: median and p99 of the wall time of one Step.
 void PrintStepTimes() {
-  constexpr double kMedianGoal = 10.0, kPaperMedianGoal = 5.0, kP99Goal = 50.0, kTalosMedianGoal = 20.0;  // us
-  std::printf("\nFull Controller::Step wall time [us] (goals: humanoid median <= %.0f, paper mode <= %.0f, p99 <= %.0f; "
-              "talos median <= %.0f)\n",
-              kMedianGoal, kPaperMedianGoal, kP99Goal, kTalosMedianGoal);
-  std::printf("%-34s %10s %10s | %10s %10s | %s\n", "postures of", "paper:med", "p99", "multi:med", "p99", "goal");
-  std::map<std::string, std::array<std::vector<double>, 2>> all;
-  auto row = [&](const std::string& name, const std::array<std::vector<double>, 2>& s, bool talos) {
+  // us; humanoid by mode (kModes' order), then TALOS in every mode.
+  constexpr std::array<double, kModes.size()> kMedianGoal = {5.0, 10.0, 20.0};
+  constexpr double kP99Goal = 50.0, kTalosMedianGoal = 20.0;
+  std::printf("\nFull Controller::Step wall time [us] (goals: humanoid median <= %.0f paper, %.0f multi-pair, %.0f qp, "
+              "p99 <= %.0f; talos median <= %.0f)\n",
+              kMedianGoal[0], kMedianGoal[1], kMedianGoal[2], kP99Goal, kTalosMedianGoal);
+  std::printf("%-34s", "postures of");
+  for (const char* label : kModeLabels) std::printf(" %8s:med %10s |", label, "p99");
+  std::printf(" goal\n");
+  std::map<std::string, ModeSamples> all;
+  auto row = [&](const std::string& name, const ModeSamples& s, bool talos) {
     bool met = true;
-    double m[2], p[2];
-    for (int k = 0; k < 2; ++k) {
-      m[k] = Quantile(s[static_cast<size_t>(k)], 0.5);
-      p[k] = Quantile(s[static_cast<size_t>(k)], 0.99);
-      const double median_goal = talos ? kTalosMedianGoal : k == 0 ? kPaperMedianGoal : kMedianGoal;
-      met = met && !s[static_cast<size_t>(k)].empty() && m[k] <= median_goal && (talos || p[k] <= kP99Goal);
+    std::printf("%-34s", name.c_str());
+    for (size_t k = 0; k < kModes.size(); ++k) {
+      const double m = Quantile(s[k], 0.5), p = Quantile(s[k], 0.99);
+      const double median_goal = talos ? kTalosMedianGoal : kMedianGoal[k];
+      met = met && !s[k].empty() && m <= median_goal && (talos || p <= kP99Goal);
+      std::printf(" %12.2f %10.2f |", m, p);
     }
-    std::printf("%-34s %10.2f %10.2f | %10.2f %10.2f | %s\n", name.c_str(), m[0], p[0], m[1], p[1], met ? "met" : "NOT met");
+    std::printf(" %s\n", met ? "met" : "NOT met");
   };
   for (const auto& [name, s] : Samples()) {
     const std::string robot = name.substr(0, name.find(' '));
     row(name, s, robot == kTalos);
-    for (size_t k = 0; k < 2; ++k) all[robot][k].insert(all[robot][k].end(), s[k].begin(), s[k].end());
+    for (size_t k = 0; k < kModes.size(); ++k) all[robot][k].insert(all[robot][k].end(), s[k].begin(), s[k].end());
   }
   for (const auto& [robot, s] : all) row(robot + " all", s, robot == kTalos);
 }
 
-// Each robot on the same four scenarios, in both modes. target_inside_body: the contact goal's
+// Each robot on the same four scenarios, in every mode. target_inside_body: the contact goal's
 // search for the closest clear point runs each Step.
 void RegisterStepBenchmarks() {
   struct Case {
@@ -123,9 +135,8 @@ void RegisterStepBenchmarks() {
                              {"inside_body", "target_inside_body"}};
   for (const char* robot : {kHumanoid, kTalos}) {
     for (const Case& c : kCases) {
-      for (const control::AvoidanceMode mode : {control::AvoidanceMode::kPaper, control::AvoidanceMode::kMultiPair}) {
-        const std::string name = std::string("BM_Step/") + robot + "_" + c.label +
-                                 (mode == control::AvoidanceMode::kPaper ? "_paper" : "_multi");
+      for (const control::AvoidanceMode mode : kModes) {
+        const std::string name = std::string("BM_Step/") + robot + "_" + c.label + "_" + kModeLabels[ModeIndex(mode)];
         benchmark::RegisterBenchmark(name.c_str(), BM_Step, robot, c.scenario, mode);
       }
     }
@@ -135,21 +146,20 @@ void RegisterStepBenchmarks() {
 // Peak joint acceleration and jerk within +-50 ms of each closest-pair switch.
 void PrintSmoothness() {
   std::printf("\nSmoothness around closest-pair switches (peak over joints, +-10 ticks of each switch)\n");
-  std::printf("%-26s %8s %14s %14s | %8s %14s %14s\n", "scenario", "paper:sw", "acc [rad/s2]", "jerk [rad/s3]",
-              "multi:sw", "acc [rad/s2]", "jerk [rad/s3]");
+  std::printf("%-26s", "scenario");
+  for (const char* label : kModeLabels) std::printf(" %6s:sw %12s %12s |", label, "acc[rad/s2]", "jerk[rad/s3]");
+  std::printf("\n");
   for (const robot_sim::ScenarioInfo& info : robot_sim::ScenarioCatalog()) {
-    robot_sim::SwitchSmoothness s[2];
-    int k = 0;
-    for (const control::AvoidanceMode mode : {control::AvoidanceMode::kPaper, control::AvoidanceMode::kMultiPair}) {
+    std::printf("%-26s", info.name);
+    for (const control::AvoidanceMode mode : kModes) {
       control::ControllerConfig config = control::ControllerConfig::FromModel(Model());
       config.mode = mode;
       robot_sim::ScenarioRun run(Model(), robot_sim::MakeScenario(info.name, Model()), config);
       run.RunToEnd();
-      s[k++] = robot_sim::SmoothnessAroundSwitches(run.metrics());
+      const robot_sim::SwitchSmoothness s = robot_sim::SmoothnessAroundSwitches(run.metrics());
+      std::printf(" %9lld %12.1f %12.0f |", static_cast<long long>(s.switches), s.peak_acceleration, s.peak_jerk);
     }
-    std::printf("%-26s %8lld %14.1f %14.0f | %8lld %14.1f %14.0f\n", info.name, static_cast<long long>(s[0].switches),
-                s[0].peak_acceleration, s[0].peak_jerk, static_cast<long long>(s[1].switches), s[1].peak_acceleration,
-                s[1].peak_jerk);
+    std::printf("\n");
   }
 }
 

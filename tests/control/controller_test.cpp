@@ -341,6 +341,41 @@ TEST(Controller, AGoalInTheYellowZoneOfTheTorsoIsReachedWithTheHandSurface) {
   EXPECT_GT(min_d, config.damper_stop - 1e-9);
 }
 
+// The qp mode states the safety filter's constraints itself: its optimum leaves the filter
+// nothing to change, also with the arms crossed, a goal inside the body and a joint at a limit.
+TEST(Controller, QpModeLeavesTheSafetyFilterNothingToDo) {
+  const RobotModel& model = Humanoid();
+  ControllerConfig config = ControllerConfig::FromModel(model);
+  config.mode = AvoidanceMode::kQp;
+  Controller controller(model, config);
+  VectorXd q = model.rest_configuration();
+  controller.SetTarget(Hand::kRight, Vector3d(0.25, 0.10, 0.80));  // across the body
+  controller.SetTarget(Hand::kLeft, Vector3d(0.25, -0.10, 0.85));  // the arms must cross
+  int constrained_ticks = 0;
+  for (int i = 0; i < 1200; ++i) {
+    if (i == 600) controller.SetTarget(Hand::kRight, Vector3d(0.02, -0.03, 0.72));  // inside the body
+    const StepResult& r = controller.Step(q);
+    ASSERT_EQ(r.qp.status, QpStatus::kOptimal) << "tick " << i;
+    EXPECT_FALSE(r.filter.active) << "tick " << i << ": the filter corrected the qp's optimum by " << r.filter.correction;
+    constrained_ticks += r.qp.active > 0 ? 1 : 0;
+    q += config.dt * r.qdot;
+  }
+  EXPECT_GT(constrained_ticks, 100) << "the run must exercise the dampers and bounds";
+}
+
+// A goal low in the abdomen, left of the right hand's side: the multi-pair blend stops with the
+// forearm against the body, 94 mm short (Scenario.DISABLED_TargetInsideBody...AcrossTheTorso);
+// under the qp's dampers the forearm slides along the body and the hand gets there.
+TEST(Controller, QpModeSlidesTheForearmAlongTheBodyToAContactGoal) {
+  ControllerConfig config = ControllerConfig::FromModel(Humanoid());
+  config.mode = AvoidanceMode::kQp;
+  double min_d = 0.0;
+  bool contact = false;
+  EXPECT_LT(RunToContact(config, Vector3d(0.03, 0.02, 0.70), &min_d, &contact), 0.01);
+  EXPECT_TRUE(contact);
+  EXPECT_GT(min_d, config.d_b - 1e-3) << "the qp's dampers stop at d_b";
+}
+
 TEST(Controller, RejectsNonFiniteTargetsAndClampsAbsurdOnes) {
   const RobotModel& model = Humanoid();
   Controller controller(model, ControllerConfig::FromModel(model));
@@ -359,7 +394,7 @@ TEST(Controller, RejectsNonFiniteTargetsAndClampsAbsurdOnes) {
 
 TEST(Controller, NeverOutputsNanAtAStretchedOutSingularPosture) {
   const RobotModel& model = Humanoid();
-  for (const AvoidanceMode mode : {AvoidanceMode::kPaper, AvoidanceMode::kMultiPair}) {
+  for (const AvoidanceMode mode : {AvoidanceMode::kPaper, AvoidanceMode::kMultiPair, AvoidanceMode::kQp}) {
     ControllerConfig config = ControllerConfig::FromModel(model);
     config.mode = mode;
     Controller controller(model, config);
@@ -481,10 +516,10 @@ TEST(Controller, GazeCapsulesStartAtTheHeadCameraOrAtAPointFixedInB) {
 }
 
 // Proves the 200 Hz path allocates nothing (Eigen's guard and a count of every heap
-// allocation), across both modes, virtual segments, targets and switches.
+// allocation), across the three modes, virtual segments, targets and switches.
 TEST(ControllerAllocation, StepAndRunTimeSettersAllocateNothing) {
   const RobotModel& model = Humanoid();
-  for (const AvoidanceMode mode : {AvoidanceMode::kPaper, AvoidanceMode::kMultiPair}) {
+  for (const AvoidanceMode mode : {AvoidanceMode::kPaper, AvoidanceMode::kMultiPair, AvoidanceMode::kQp}) {
     ControllerConfig config = ControllerConfig::FromModel(model);
     config.mode = mode;
     Controller controller(model, config);

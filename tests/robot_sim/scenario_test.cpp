@@ -118,13 +118,15 @@ TEST(Scenario, TargetInsideBodyWithThePapersForceAloneStopsShort) {
   EXPECT_GT(HandGap(run.controller().world(), P), 0.01);
 }
 
-// The same criterion for right-hand targets on a grid through the abdomen and chest. Not met
-// everywhere (9 of 29 under 1 cm when measured, median gap 15.5 mm; 1 of 29 without contact
-// goals, median 51 mm): from the hanging arm the reactive controller meets local minima, most
-// with the forearm against the chest or the target left of the body's centre. Prints each gap.
-TEST(Scenario, DISABLED_TargetInsideBodyStopsAtTheClosestPointOutsideAcrossTheTorso) {
-  const control::ControllerConfig config = DefaultConfig();
+// The same criterion for right-hand targets on a grid through the abdomen and chest: how many
+// of the grid's targets inside the torso end with the hand's surface within 1 cm of P*. Prints
+// each gap.
+struct TorsoGrid {
   int targets = 0;
+  int reached = 0;
+};
+TorsoGrid RunTorsoGrid(const control::ControllerConfig& config) {
+  TorsoGrid grid;
   for (const double x : {0.0, 0.03, 0.06}) {
     for (const double y : {-0.10, -0.04, 0.02}) {
       for (const double z : {0.70, 0.80, 0.90, 1.00}) {
@@ -133,7 +135,7 @@ TEST(Scenario, DISABLED_TargetInsideBodyStopsAtTheClosestPointOutsideAcrossTheTo
         ScenarioRun run(Humanoid(), spec, config);
         run.Tick();  // the first tick poses the world
         if (!InsideTorso(run.controller().world(), spec.events[0].p_W)) continue;
-        ++targets;
+        ++grid.targets;
         run.RunToEnd();
         ExpectSafe(run.metrics(), "target_inside_body");
         const Vector3d P = ClosestClearPoint(run.controller().world(), run.controller().target(Hand::kRight), config.d_b);
@@ -141,11 +143,42 @@ TEST(Scenario, DISABLED_TargetInsideBodyStopsAtTheClosestPointOutsideAcrossTheTo
         std::printf("target (%.2f, %.2f, %.2f): hand surface %.1f mm from P*, d %.1f mm (%s / %s)\n", x, y, z,
                     1e3 * gap, 1e3 * run.result().d, std::string(run.result().closest_a).c_str(),
                     std::string(run.result().closest_b).c_str());
-        EXPECT_LT(gap, 0.01) << "the hand should stop at " << P.transpose();
+        grid.reached += gap < 0.01 ? 1 : 0;
       }
     }
   }
-  EXPECT_GT(targets, 10);
+  return grid;
+}
+
+// The qp mode's dampers let the forearm slide along the chest where the blend stops: 28 of the
+// 29 when measured (the reaching issue asks >= 27).
+TEST(Scenario, QpModeStopsAtTheClosestPointOutsideAcrossTheTorso) {
+  control::ControllerConfig config = DefaultConfig();
+  config.mode = control::AvoidanceMode::kQp;
+  const TorsoGrid grid = RunTorsoGrid(config);
+  EXPECT_EQ(grid.targets, 29);
+  EXPECT_GE(grid.reached, 27);
+}
+
+// Multi-pair ends trajectory_through_body 12.2 mm from the goal (the hand reaches 8 mm, then
+// creeps back out while it rests in the yellow zone); the qp holds what it reached.
+TEST(Scenario, QpModeEndsTrajectoryThroughBodyAtItsGoal) {
+  control::ControllerConfig config = DefaultConfig();
+  config.mode = control::AvoidanceMode::kQp;
+  ScenarioRun run(Humanoid(), MakeScenario("trajectory_through_body", Humanoid()), config);
+  run.RunToEnd();
+  ExpectSafe(run.metrics(), "trajectory_through_body");
+  EXPECT_LT(run.result().error_m[0], 0.01);
+}
+
+// Multi-pair (the default) does not meet it everywhere (9 of 29 under 1 cm when measured,
+// median gap 15.5 mm; 1 of 29 without contact goals, median 51 mm): from the hanging arm the
+// blend meets local minima, most with the forearm against the chest or the target left of the
+// body's centre.
+TEST(Scenario, DISABLED_TargetInsideBodyStopsAtTheClosestPointOutsideAcrossTheTorso) {
+  const TorsoGrid grid = RunTorsoGrid(DefaultConfig());
+  EXPECT_EQ(grid.reached, grid.targets);
+  EXPECT_GT(grid.targets, 10);
 }
 
 TEST(Scenario, TargetInsideBodyNeverPenetrates) {

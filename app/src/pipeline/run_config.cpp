@@ -95,7 +95,7 @@ void ApplyController(const Section& s, control::ControllerConfig& c) {
   s.ForEach([&](const std::string& key, const YAML::Node& value) {
     if (key == "mode") {
       const std::string text = s.Text(value, key);
-      if (!control::ParseAvoidanceMode(text, c.mode)) s.Fail(key, "'" + text + "' is not 'paper' or 'multi-pair'");
+      if (!control::ParseAvoidanceMode(text, c.mode)) s.Fail(key, "'" + text + "' is not 'paper', 'multi-pair' or 'qp'");
       return true;
     }
     if (key == "safety_filter") {

@@ -5,7 +5,8 @@
 //   qdot_wbm = J# rdot_task + N_wbm (xi_jc + xi_ca)                           (Eq. 8-13)
 //   qdot_ca  = J_y# F + N_ca xi_t,  F = k (d_a - d)                            (Eq. 2-7)
 //
-// followed by the project's safety filter (safety_filter.h). Each equation is a free function
+// followed by the project's safety filter (safety_filter.h). The qp mode replaces Eq. 1-7 by one
+// least-squares problem under the filter's constraints (task_qp.h). Each equation is a free function
 // in the file named after it; docs/controller.md maps equations to functions and lists every
 // parameter with its unit.
 //
@@ -35,6 +36,7 @@
 #include "pointguard/control/collision_gradient.h"
 #include "pointguard/control/collision_world.h"
 #include "pointguard/control/contact_goals.h"
+#include "pointguard/control/dense_qp.h"
 #include "pointguard/control/controller_config.h"
 #include "pointguard/control/hand.h"
 #include "pointguard/control/kinematics.h"
@@ -42,6 +44,7 @@
 #include "pointguard/control/robot_model.h"
 #include "pointguard/control/safety_filter.h"
 #include "pointguard/control/target_trajectory.h"
+#include "pointguard/control/task_qp.h"
 #include "pointguard/control/tasks.h"
 #include "pointguard/control/virtual_segments.h"
 
@@ -74,11 +77,11 @@ struct StepResult {
   std::string_view closest_a;  // segment names (valid while the controller lives)
   std::string_view closest_b;
   double d = 0.0;       // m, closest distance (+inf when nothing is evaluated)
-  double f = 0.0;       // blending coefficient, in [0, 1]
+  double f = 0.0;       // blending coefficient, in [0, 1] (the qp mode reports it, blends nothing)
   double force = 0.0;   // m/s, the virtual force F of the closest pair
   Zone zone = Zone::kGreen;
   std::span<const SegmentDistance> yellow_pairs;
-  int num_avoid_rows = 0;  // pairs used by collision avoidance this tick
+  int num_avoid_rows = 0;  // pairs used by collision avoidance this tick (qp: dampers active)
 
   std::array<Eigen::Vector3d, kNumHands> p_W_hand;       // m, hand tips
   std::array<Eigen::Vector3d, kNumHands> p_W_reference;  // m, trajectory references
@@ -95,6 +98,7 @@ struct StepResult {
   double gaze_error_rad = 0.0;
 
   int damped_directions = 0;    // singular directions the task inverse damped
+  QpResult qp;                  // the qp mode's solve (default in the other modes)
   SafetyFilterResult filter;
 };
 
@@ -159,8 +163,12 @@ class Controller {
   template <int Rows>
   void BuildTasks(TaskSpace<Rows>& task);
   void FillAvoidRows();
+  void BuildConstraints();
+  void NullspaceGradient(bool closest_pair_only);
   template <int Rows>
   void WholeBodyMotion(TaskSpace<Rows>& task);
+  template <int Rows>
+  void TaskQp(const TaskSpace<Rows>& task);
   template <int Rows>
   void CollisionAvoidance(const TaskSpace<Rows>& task);
   void Filter();
@@ -220,6 +228,9 @@ class Controller {
   JointVector lo_, hi_;
   DamperJacobian G_damper_;  // the safety filter's rows: J_avoid_'s, then the damper-only ones
   DamperVector h_;
+  DenseQp qp_;
+  DenseQp::Matrix H_qp_;
+  JointVector c_qp_;
   std::vector<SegmentDistance> yellow_;  // sized at construction; num_yellow_ are valid
   int num_yellow_ = 0;
   int num_rows_ = 0;  // rows of J_avoid_: the yellow pairs, closest first, at most kMaxAvoidRows

@@ -14,9 +14,10 @@ namespace pointguard::control {
 enum class AvoidanceMode {
   kPaper,      // the single closest pair, as published
   kMultiPair,  // every pair in the yellow zone, each weighted by its own f(d_i) (paper Sec. V)
+  kQp,         // no blend: the tasks as a least-squares objective under the dampers and limits
 };
 const char* AvoidanceModeName(AvoidanceMode mode);
-// "paper" or "multi-pair"; returns false for anything else.
+// "paper", "multi-pair" or "qp"; returns false for anything else.
 bool ParseAvoidanceMode(std::string_view text, AvoidanceMode& mode);
 
 // How Validate checks a field on its own (relations between fields are in the rule's name).
@@ -68,6 +69,9 @@ struct ControllerConfig {
   // Collision avoidance (Eq. 2-7).
   double alpha_t = 12.0;             // 1/s per unit task error, step width of the target potential (Eq. 7)
   double avoidance_damping = 0.02;   // m/rad, mu of J_y# = J_y^T / (J_y J_y^T + mu^2 / w)
+
+  // The qp mode (task_qp.h): damping of its least-squares objective, like the task inverse's.
+  double qp_damping = 0.02;          // m/rad
 
   // Safety filter (the project's addition; safety_filter.h).
   bool safety_filter = true;
@@ -124,6 +128,7 @@ struct ControllerConfig {
     v("gaze_task_weight", c.gaze_task_weight, FieldSpec{"", FieldRule::kNonNegative});
     v("alpha_t", c.alpha_t, FieldSpec{"1/s", FieldRule::kNonNegative});
     v("avoidance_damping", c.avoidance_damping, FieldSpec{"m", FieldRule::kPositive});
+    v("qp_damping", c.qp_damping, FieldSpec{"m", FieldRule::kPositive});
     v("damper_speed", c.damper_speed, FieldSpec{"m/s", FieldRule::kPositive});
     v("damper_stop", c.damper_stop, FieldSpec{"m", FieldRule::kBelowDb});
     v("joint_limit_rate", c.joint_limit_rate, FieldSpec{"", FieldRule::kFraction});
