@@ -408,7 +408,7 @@ void Controller::TaskQp(const TaskSpace<Rows>& task) {
   // target_inside_body, 27 with the scaled one) and reached fewer goals (83 % of 200 against 87 %).
   StepResult& r = result_;
   NullspaceGradient(/*closest_pair_only=*/false);
-  TaskQpObjective(task, mobility_, controlled_, xi_, config_.qp_damping, H_qp_, c_qp_);
+  TaskQpObjective(task, mobility_, controlled_, xi_, config_.qp_damping, r.qdot, config_.qp_smoothing, H_qp_, c_qp_);
   r.qp = qp_.Solve(H_qp_, c_qp_, lo_, hi_, G_damper_, h_, qdot_blend_);
   r.num_avoid_rows = 0;
   for (int i = 0; i < static_cast<int>(G_damper_.rows()); ++i) r.num_avoid_rows += qp_.row_multiplier(i) > 0.0 ? 1 : 0;

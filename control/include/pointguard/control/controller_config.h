@@ -70,8 +70,10 @@ struct ControllerConfig {
   double alpha_t = 12.0;             // 1/s per unit task error, step width of the target potential (Eq. 7)
   double avoidance_damping = 0.02;   // m/rad, mu of J_y# = J_y^T / (J_y J_y^T + mu^2 / w)
 
-  // The qp mode (task_qp.h): damping of its least-squares objective, like the task inverse's.
+  // The qp mode (task_qp.h): the damping of its least-squares objective (like the task
+  // inverse's) and the weight that ties each tick's velocity to the last one's.
   double qp_damping = 0.02;          // m/rad
+  double qp_smoothing = 0.02;        // m^2, weight of |qdot - the last tick's qdot|^2 (rad/s)
 
   // Safety filter (the project's addition; safety_filter.h).
   bool safety_filter = true;
@@ -129,6 +131,7 @@ struct ControllerConfig {
     v("alpha_t", c.alpha_t, FieldSpec{"1/s", FieldRule::kNonNegative});
     v("avoidance_damping", c.avoidance_damping, FieldSpec{"m", FieldRule::kPositive});
     v("qp_damping", c.qp_damping, FieldSpec{"m", FieldRule::kPositive});
+    v("qp_smoothing", c.qp_smoothing, FieldSpec{"m^2", FieldRule::kNonNegative});
     v("damper_speed", c.damper_speed, FieldSpec{"m/s", FieldRule::kPositive});
     v("damper_stop", c.damper_stop, FieldSpec{"m", FieldRule::kBelowDb});
     v("joint_limit_rate", c.joint_limit_rate, FieldSpec{"", FieldRule::kFraction});

@@ -4,6 +4,7 @@
 // collision avoidance is nothing but the constraints the safety filter already states:
 //
 //   minimise   sum_i W_t,i (J_i qdot - rdot_i)^2 + mu^2 sum_j (qdot_j - xi_j)^2 / m_j
+//              + s |qdot - qdot_prev|^2
 //   subject to velocity limits and joint-limit dampers (a box), one velocity damper per near pair
 //
 // mu (qp_damping, m/rad) plays the task inverse's damping: it bounds qdot at a singularity, and
@@ -11,6 +12,9 @@
 // joint-centre and collision gradients of Eq. 12-13) in the mobility metric m (the W^-1 of
 // Eq. 8), as the paper's nullspace term does. A hand stopped by a damper still slides along the
 // body, and a joint at its limit hands its share to the others, which is what the blend cannot.
+// s (qp_smoothing) ties qdot to the last tick's: the optimum jumps when a damper or bound enters
+// or leaves the active set, and 0.02 cut the scenarios' peak joint accelerations by 1.3-5x
+// (docs/controller.md) for 0.2 points of reaching success.
 
 #include <algorithm>
 
@@ -23,7 +27,8 @@ namespace pointguard::control {
 // controlled_j = 0 get H_jj = 1, c_j = 0 and no coupling: their bounds hold them at 0.
 template <int Rows>
 void TaskQpObjective(const TaskSpace<Rows>& task, const JointVector& mobility, const JointVector& controlled,
-                     const JointVector& xi, double qp_damping, DenseQp::Matrix& H, JointVector& c) {
+                     const JointVector& xi, double qp_damping, const JointVector& qdot_previous, double smoothing,
+                     DenseQp::Matrix& H, JointVector& c) {
   const Eigen::Index n = task.J.cols();
   const RowsJacobian<Rows> WJ = task.W_t.asDiagonal() * task.J;
   H.noalias() = task.J.transpose() * WJ;
@@ -38,8 +43,8 @@ void TaskQpObjective(const TaskSpace<Rows>& task, const JointVector& mobility, c
       continue;
     }
     const double weight = mu2 / std::max(mobility[j], 1e-9);  // a zero mobility freezes the joint
-    H(j, j) += weight;
-    c[j] -= weight * xi[j];
+    H(j, j) += weight + smoothing;
+    c[j] -= weight * xi[j] + smoothing * qdot_previous[j];
   }
 }
 
