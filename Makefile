@@ -1,8 +1,13 @@
 # pointguard: `make demo` and `make test` each do the whole set-up from a fresh clone.
 BUILD_DIR ?= build
 BUILD_TYPE ?= RelWithDebInfo
+# Line tables only (-g1): backtraces keep files and lines, and a fresh build takes about 30 %
+# less CPU (1,683 against 1,191 s here) and 231 MB of binaries instead of 1.7 GB. DEBUG_INFO=-g
+# gives debuggers the variables back.
+DEBUG_INFO ?= -g1
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
+OPT_FLAGS = -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 $(DEBUG_INFO) -DNDEBUG" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 $(DEBUG_INFO) -DNDEBUG"
 
 .PHONY: all deps configure build test bench demo clean asan tsan fuzz
 
@@ -12,7 +17,7 @@ deps:
 	@bash tools/deps.sh
 
 configure: deps
-	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DPOINTGUARD_WERROR=ON $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DPOINTGUARD_WERROR=ON $(OPT_FLAGS) $(CMAKE_FLAGS) >/dev/null
 
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
@@ -22,7 +27,7 @@ test: build
 
 # Benchmarks are built only here: `make test` does not compile them.
 bench: deps
-	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DPOINTGUARD_WERROR=ON -DPOINTGUARD_BUILD_BENCHMARKS=ON $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DPOINTGUARD_WERROR=ON -DPOINTGUARD_BUILD_BENCHMARKS=ON $(OPT_FLAGS) $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 	@bash tools/run-benchmarks.sh $(BUILD_DIR)/bin/bench
 
