@@ -24,33 +24,36 @@
 
 namespace pointguard::fuzz {
 
+// kCanary bytes of a known value beside a buffer, to catch writes outside it.
+constexpr std::size_t kCanary = 64;
+inline void FillCanary(unsigned char* canary) { std::memset(canary, 0xa5, kCanary); }
+inline void CheckCanary(const unsigned char* canary, const char* what) {
+  for (std::size_t i = 0; i < kCanary; ++i) {
+    if (canary[i] != 0xa5) {
+      std::fprintf(stderr, "%s\n", what);
+      std::abort();
+    }
+  }
+}
+
 // `size` bytes that end at an inaccessible page, after a canary.
 class GuardedBytes {
  public:
-  explicit GuardedBytes(std::size_t size) : size_(size) {
+  explicit GuardedBytes(std::size_t size) {
     const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
     pages_ = (size + kCanary + page - 1) / page * page;
     base_ = static_cast<unsigned char*>(::mmap(nullptr, pages_ + page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0));
     if (base_ == MAP_FAILED || ::mprotect(base_ + pages_, page, PROT_NONE) != 0) std::abort();
     data_ = base_ + pages_ - size;
-    std::memset(data_ - kCanary, 0xa5, kCanary);
+    FillCanary(data_ - kCanary);
   }
   ~GuardedBytes() { ::munmap(base_, pages_ + static_cast<std::size_t>(::sysconf(_SC_PAGESIZE))); }
   GuardedBytes(const GuardedBytes&) = delete;
   GuardedBytes& operator=(const GuardedBytes&) = delete;
   char* data() { return reinterpret_cast<char*>(data_); }
-  void CheckCanary(const char* who) const {
-    for (std::size_t i = 1; i <= kCanary; ++i) {
-      if (data_[-static_cast<std::ptrdiff_t>(i)] != 0xa5) {
-        std::fprintf(stderr, "%s wrote before the %zu-byte payload\n", who, size_);
-        std::abort();
-      }
-    }
-  }
+  void CheckCanary(const char* what) const { fuzz::CheckCanary(data_ - kCanary, what); }
 
  private:
-  static constexpr std::size_t kCanary = 64;
-  std::size_t size_;
   std::size_t pages_ = 0;
   unsigned char* base_ = nullptr;
   unsigned char* data_ = nullptr;
@@ -89,20 +92,14 @@ void ReceiveCdr(const std::uint8_t* data, std::size_t size, std::vector<std::str
   std::memcpy(buffer.data(), data + 4, received);
   std::uint32_t offset = 0;
   const bool normalised = dds_stream_normalize_data(buffer.data(), &offset, payload, bswap, xcdr, descriptor->m_ops) != nullptr;
-  buffer.CheckCanary("dds_stream_normalize_data");
+  buffer.CheckCanary("dds_stream_normalize_data wrote before the payload");
   if (!normalised) return;
-  constexpr std::size_t kCanary = 64;
   auto* message = static_cast<unsigned char*>(std::calloc(1, descriptor->m_size + kCanary));
-  std::memset(message + descriptor->m_size, 0xa5, kCanary);
+  FillCanary(message + descriptor->m_size);
   dds_istream_t is{reinterpret_cast<const unsigned char*>(buffer.data()), payload, 0, xcdr};
   dds_stream_read(&is, reinterpret_cast<char*>(message), descriptor->m_ops);
-  buffer.CheckCanary("dds_stream_read");
-  for (std::size_t i = 0; i < kCanary; ++i) {
-    if (message[descriptor->m_size + i] != 0xa5) {
-      std::fprintf(stderr, "dds_stream_read wrote past the %u-byte sample\n", descriptor->m_size);
-      std::abort();
-    }
-  }
+  buffer.CheckCanary("dds_stream_read wrote before the payload");
+  CheckCanary(message + descriptor->m_size, "dds_stream_read wrote past the sample");
   Sample sample{};
   if (app::dds::DecodeMessage<Sample>(message, &sample, names)) use(sample);
   dds_stream_free_sample(message, descriptor->m_ops);
