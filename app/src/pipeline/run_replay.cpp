@@ -37,8 +37,13 @@ void ReplayFromInputs(const ReplayRequest& request, const RunOptions& o, const n
   config.controller = control::ControllerConfig::FromModel(model);
   if (!o.config_file.empty()) ApplyRunConfigFile(o.config_file, config);
   // The controller exactly as the run had it (pointing defaults and the file included).
+  // Switches are booleans and the mode a name in the JSON: all three kinds are replayed.
   for (const auto& [name, value] : request.summary.at("params").items()) {
     if (value.is_number()) config.controller.Set(name, value.get<double>());
+    if (value.is_boolean()) config.controller.Set(name, value.get<bool>() ? 1.0 : 0.0);
+    if (name == "mode" && value.is_string() && !control::ParseAvoidanceMode(value.get<std::string>(), config.controller.mode)) {
+      throw std::runtime_error(dir + "/summary.json: params.mode: '" + value.get<std::string>() + "' is not paper, multi-pair or qp");
+    }
   }
   config.sim.occlusion_avoidance = run.value("occlusion_avoidance", true);
   config.sim.walk = run.value("walk", false);
