@@ -83,7 +83,17 @@ Controller::Controller(const RobotModel& model, const ControllerConfig& config)
     throw ModelError("model '" + model.name() + "': the controller points with " + std::to_string(kNumHands) +
                      " end-effectors (right, left); the model declares " + std::to_string(model.end_effectors().size()));
   }
-  for (const Hand hand : kHands) tip_point_[Index(hand)] = model.end_effectors()[Index(hand)].tip_point;
+  for (const Hand hand : kHands) {
+    tip_point_[Index(hand)] = model.end_effectors()[Index(hand)].tip_point;
+    arm_[Index(hand)] = ArmOf(model, model.end_effectors()[Index(hand)]);
+    // The hand's thickness, which a pointing goal keeps clear of the gaze capsules.
+    const EndEffector& end_effector = model.end_effectors()[Index(hand)];
+    if (!end_effector.limb_segments.empty()) {
+      for (const Primitive& primitive : model.segments()[static_cast<size_t>(end_effector.limb_segments[0])].primitives) {
+        hand_radius_[Index(hand)] = std::max(hand_radius_[Index(hand)], primitive.radius);
+      }
+    }
+  }
   camera_point_ = model.camera().point;
   gaze_task_ = camera_point_ >= 0 && !model.RoleJoints(JointRole::kGaze).empty();
   optical_axis_L_ = model.camera().optical_axis_L;
@@ -121,12 +131,14 @@ Controller::Controller(const RobotModel& model, const ControllerConfig& config)
 
   yellow_.resize(static_cast<size_t>(report_.capacity()));
   for (auto& g : goal_) g.setZero();
+  for (auto& t : target_) t.setZero();
   for (auto& p : p_B_hold_) p.setZero();
   result_.qdot = JointVector::Zero(n_);
   for (const Hand hand : kHands) {
     result_.p_W_hand[Index(hand)].setZero();
     result_.p_W_reference[Index(hand)].setZero();
     result_.p_W_target[Index(hand)].setZero();
+    result_.p_W_shoulder[Index(hand)].setZero();
     result_.p_W_contact[Index(hand)].setZero();
     result_.p_W_hand_surface[Index(hand)].setZero();
   }
@@ -144,6 +156,7 @@ TargetStatus Controller::SetTarget(Hand hand, const Vector3d& p_WT) {
   if (!p_WT.allFinite()) return TargetStatus::kRejected;
   Vector3d p = p_WT;
   const bool clamped = ClampToBall(kinematics_.X_WB().translation(), config_.max_target_range, p);
+  target_[Index(hand)] = p;
   goal_[Index(hand)] = p;
   has_goal_[Index(hand)] = true;
   goal_pending_[Index(hand)] = true;
@@ -216,32 +229,75 @@ void Controller::UpdateTargets() {
     r.p_W_hand[h] = p_hand;
     if (!started_[h]) p_B_hold_[h] = kinematics_.X_BW() * p_hand;
     started_[h] = true;
+    const Arm& arm = arm_[h];
+    r.p_W_shoulder[h] = arm.shoulder_link == kWorld ? p_hand : Vector3d(kinematics_.X_WL(arm.shoulder_link).translation());
     if (!has_goal_[h]) {
       goal_[h] = kinematics_.X_WB() * p_B_hold_[h];
+      target_[h] = goal_[h];
+      pointing_[h] = false;
       trajectory_[h].Hold(goal_[h]);
     }
     if (goal_pending_[h]) {
+      pointing_[h] = config_.pointing && arm.shoulder_link != kWorld &&
+                     PointingGoal(r.p_W_shoulder[h], target_[h], config_.pointing_reach * arm.length_m, goal_[h]);
+      if (pointing_[h]) ClearPointingGoalOfGazeCapsules(h);
       trajectory_[h].Start(p_hand, goal_[h]);
       goal_pending_[h] = false;
     }
     trajectory_[h].Advance(config_.dt);
     r.p_W_reference[h] = trajectory_[h].position();
     r.p_W_target[h] = goal_[h];
+    r.pointing[h] = pointing_[h];
     r.error_m[h] = (p_hand - goal_[h]).norm();
+    target_error_m_[h] = pointing_[h] ? (p_hand - target_[h]).norm() : r.error_m[h];
   }
 }
 
-void Controller::UpdateGazeCapsules() {
-  // From a point fixed in B when one is set, else from the camera (none: no capsules).
-  Vector3d p_WC = Vector3d::Zero();
-  const bool has_origin = virtual_.has_fixed_origin() || camera_point_ >= 0;
+bool Controller::GazeOrigin(Vector3d& p_WC) const {
+  // A point fixed in B when one is set, else the camera (none: no capsules).
   if (virtual_.has_fixed_origin()) {
     p_WC = kinematics_.X_WB() * virtual_.p_B_origin();
-  } else if (camera_point_ >= 0) {
-    p_WC = kinematics_.PointInWorld(model_.points()[static_cast<size_t>(camera_point_)]);
+    return true;
   }
+  if (camera_point_ < 0) return false;
+  p_WC = kinematics_.PointInWorld(model_.points()[static_cast<size_t>(camera_point_)]);
+  return true;
+}
+
+void Controller::ClearPointingGoalOfGazeCapsules(size_t h) {
+  // The cameras' lines of sight converge with the pointing ray at the target, so the hand
+  // extended along the ray meets a gaze capsule first: the goal moves back along the ray until
+  // the hand there keeps d_a from every capsule, but not nearer the shoulder than half the
+  // ray's first length (an arm folded onto the body points at nothing).
+  Vector3d p_WC;
+  if (!virtual_.gaze_capsules_enabled() || !GazeOrigin(p_WC)) return;
   const GazeCapsuleParameters p{config_.gaze_margin, config_.gaze_radius, config_.grasp_radius};
-  virtual_.UpdateGazeCapsules(world_, has_origin ? &p_WC : nullptr, has_goal_, goal_, result_.error_m, p,
+  std::array<Capsule, kNumHands> capsules;
+  std::array<bool, kNumHands> on{};
+  for (size_t k = 0; k < kNumHands; ++k) on[k] = has_goal_[k] && GazeCapsule(p_WC, target_[k], kInf, p, capsules[k]);
+  const Vector3d p_S = result_.p_W_shoulder[h];
+  const Vector3d ray = goal_[h] - p_S;
+  const double reach = ray.norm();
+  if (!(reach > 0.0)) return;
+  const auto clear = [&](double s) {
+    const Sphere hand{p_S + ray * (s / reach), hand_radius_[h]};
+    for (size_t k = 0; k < kNumHands; ++k) {
+      if (on[k] && SphereCapsuleDistance(hand, capsules[k]).distance < config_.d_a) return false;
+    }
+    return true;
+  };
+  constexpr double kStepM = 0.005;
+  double s = reach;
+  while (s - kStepM >= 0.5 * reach && !clear(s)) s -= kStepM;
+  goal_[h] = p_S + ray * (s / reach);
+}
+
+void Controller::UpdateGazeCapsules() {
+  Vector3d p_WC = Vector3d::Zero();
+  const bool has_origin = GazeOrigin(p_WC);
+  const GazeCapsuleParameters p{config_.gaze_margin, config_.gaze_radius, config_.grasp_radius};
+  // The capsules end at the targets the cameras see, not at a pointing goal short of them.
+  virtual_.UpdateGazeCapsules(world_, has_origin ? &p_WC : nullptr, has_goal_, target_, target_error_m_, p,
                               result_.gaze_capsule_on);
 }
 
@@ -332,7 +388,7 @@ void Controller::BuildTasks(TaskSpace<Rows>& task) {
                     config_.task_gain, config_.max_task_speed, J_point_, row, task);
     }
   }
-  r.p_W_gaze = has_gaze_point_ ? gaze_point_ : Vector3d(0.5 * (goal_[0] + goal_[1]));
+  r.p_W_gaze = has_gaze_point_ ? gaze_point_ : Vector3d(0.5 * (target_[0] + target_[1]));
   if constexpr (Rows == kTaskRows) {
     const BodyPoint& camera = model_.points()[static_cast<size_t>(camera_point_)];
     r.gaze_error_rad = GazeTaskRows(model_, kinematics_, camera, optical_axis_L_, gaze_b1_L_, gaze_b2_L_, r.p_W_gaze,

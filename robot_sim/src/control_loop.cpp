@@ -162,7 +162,8 @@ void ControlLoop::MeasureLineOfSight(const control::StepResult& r) {
   for (const control::Hand hand : control::kHands) {
     const auto h = static_cast<std::size_t>(hand);
     control::Capsule capsule;
-    if (!controller_.has_target(hand) || !control::GazeCapsule(p_WC, controller_.target(hand), r.error_m[h], p, capsule)) {
+    const Vector3d& p_W_target = controller_.target(hand);  // the tag, also behind a pointing goal
+    if (!controller_.has_target(hand) || !control::GazeCapsule(p_WC, p_W_target, (r.p_W_hand[h] - p_W_target).norm(), p, capsule)) {
       continue;
     }
     const control::Primitive gaze = control::Primitive::MakeCapsule(capsule);

@@ -522,6 +522,7 @@ TEST(ControllerAllocation, StepAndRunTimeSettersAllocateNothing) {
   for (const AvoidanceMode mode : {AvoidanceMode::kPaper, AvoidanceMode::kMultiPair, AvoidanceMode::kQp}) {
     ControllerConfig config = ControllerConfig::FromModel(model);
     config.mode = mode;
+    config.pointing = true;
     Controller controller(model, config);
     VectorXd q = model.rest_configuration();
     VectorXd q_next = q;
@@ -536,6 +537,7 @@ TEST(ControllerAllocation, StepAndRunTimeSettersAllocateNothing) {
     for (int i = 0; i < 600; ++i) {
       if (i == 300) {
         controller.SetTarget(Hand::kRight, Vector3d(0.02, -0.03, 0.72));  // inside the body
+        controller.SetTarget(Hand::kLeft, Vector3d(1.5, 0.4, 1.3));      // out of reach: pointed at
         controller.SetGazePoint(Vector3d(0.5, 0.0, 0.9));
         controller.SetGazeCapsuleOriginInB(Vector3d(0.3, 0.0, 1.2));
         controller.DetachObject();

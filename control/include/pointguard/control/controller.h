@@ -40,6 +40,7 @@
 #include "pointguard/control/controller_config.h"
 #include "pointguard/control/hand.h"
 #include "pointguard/control/kinematics.h"
+#include "pointguard/control/pointing.h"
 #include "pointguard/control/pseudo_inverse.h"
 #include "pointguard/control/robot_model.h"
 #include "pointguard/control/safety_filter.h"
@@ -87,6 +88,10 @@ struct StepResult {
   std::array<Eigen::Vector3d, kNumHands> p_W_reference;  // m, trajectory references
   std::array<Eigen::Vector3d, kNumHands> p_W_target;     // m, goals
   std::array<double, kNumHands> error_m{};               // |hand tip - goal|
+  // Pointing (pointing.h): the shoulder the angle is measured at, and whether the goal is a
+  // pointing goal (the target lies beyond config().pointing_reach of the arm's length).
+  std::array<Eigen::Vector3d, kNumHands> p_W_shoulder;   // m
+  std::array<bool, kNumHands> pointing{};
   std::array<bool, kNumHands> gaze_capsule_on{};
   // A contact goal is active: the hand's surface point p_W_hand_surface reaches for
   // p_W_contact, the goal itself or, for a goal inside the torso, the closest point with d_b of
@@ -114,11 +119,13 @@ class Controller {
   void SetMode(AvoidanceMode mode) { config_.mode = mode; }
 
   // --- Run time: allocation-free, exception-free, between steps.
-  // A new goal for a hand: the next Step starts a line from the hand's position to it.
+  // A new goal for a hand: the next Step starts a line from the hand's position to it. With
+  // config().pointing, a target beyond the arm's reach makes a pointing goal (pointing.h) on the
+  // shoulder-target ray, placed from the shoulder where the next Step finds it.
   TargetStatus SetTarget(Hand hand, const Eigen::Vector3d& p_WT);
-  const Eigen::Vector3d& target(Hand hand) const { return goal_[Index(hand)]; }
+  const Eigen::Vector3d& target(Hand hand) const { return target_[Index(hand)]; }
   bool has_target(Hand hand) const { return has_goal_[Index(hand)]; }
-  // The point the camera aims at; without one it aims at the midpoint of the goals.
+  // The point the camera aims at; without one it aims at the midpoint of the targets.
   TargetStatus SetGazePoint(const Eigen::Vector3d& p_W);
   void ClearGazePoint() { has_gaze_point_ = false; }
   // Occlusion avoidance: a capsule from the camera to each goal (paper experiment 8).
@@ -156,6 +163,8 @@ class Controller {
 
   void UpdateTargets();
   void UpdateGazeCapsules();
+  bool GazeOrigin(Eigen::Vector3d& p_WC) const;
+  void ClearPointingGoalOfGazeCapsules(size_t h);
   void UpdateContactGoals();
   void SelectPairs();
   template <int Rows>
@@ -194,7 +203,12 @@ class Controller {
 
   // Targets.
   std::array<TargetTrajectory, kNumHands> trajectory_;
-  std::array<Eigen::Vector3d, kNumHands> goal_;
+  std::array<Eigen::Vector3d, kNumHands> target_;  // m, as SetTarget took it (the gaze looks there)
+  std::array<Eigen::Vector3d, kNumHands> goal_;    // m, where the hand goes: the target or its pointing goal
+  std::array<double, kNumHands> target_error_m_{};  // |hand tip - target|
+  std::array<Arm, kNumHands> arm_;
+  std::array<double, kNumHands> hand_radius_{};  // m, the thickest primitive of each hand's segment
+  std::array<bool, kNumHands> pointing_{};  // goal_ is a pointing goal
   std::array<bool, kNumHands> has_goal_{};
   std::array<bool, kNumHands> goal_pending_{};
   std::array<bool, kNumHands> started_{};

@@ -90,6 +90,11 @@ struct ControllerConfig {
   double grasp_radius = 0.15;        // m, hand-target distance below which its capsule is off
   double max_target_range = 3.0;     // m from B's origin; farther targets are clamped
 
+  // Pointing (pointing.h): a target farther from the shoulder than pointing_reach times the
+  // arm's length becomes a goal on the shoulder-target ray at that distance.
+  bool pointing = false;
+  double pointing_reach = 0.9;       // fraction of the arm's length (elbow still bent)
+
   // The model's hand tips and camera as FromModel found them, for callers that look the points
   // up; the controller itself reads the model's end-effectors and camera.
   std::string right_tip = "r_hand_tip";
@@ -139,8 +144,10 @@ struct ControllerConfig {
     v("gaze_radius", c.gaze_radius, FieldSpec{"m", FieldRule::kPositive});
     v("grasp_radius", c.grasp_radius, FieldSpec{"m", FieldRule::kNonNegative});
     v("max_target_range", c.max_target_range, FieldSpec{"m", FieldRule::kPositive});
+    v("pointing_reach", c.pointing_reach, FieldSpec{"", FieldRule::kFraction});
     v("safety_filter", c.safety_filter, FieldSpec{""});
     v("contact_goals", c.contact_goals, FieldSpec{""});
+    v("pointing", c.pointing, FieldSpec{""});
     v("mode", c.mode, FieldSpec{""});
   }
 };
