@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <random>
 #include <sstream>
 #include <vector>
@@ -102,8 +103,9 @@ TEST(Pointing, OnlyTheRobotsPrimitivesCountAsHidingATarget) {
       << "with only the robot in front, every hidden pixel is the robot's";
 }
 
-RunOptions DemoScenario(const std::string& out, bool occlusion_avoidance) {
+RunOptions DemoScenario(const std::string& out, bool occlusion_avoidance, const std::string& config_file = "") {
   RunOptions o;
+  o.config_file = config_file;
   o.source = SourceKind::kSim;
   o.input = "arc";  // the demo's scenario, at twice its speed
   o.out = out;
@@ -115,11 +117,16 @@ RunOptions DemoScenario(const std::string& out, bool occlusion_avoidance) {
   return o;
 }
 
+// Reaching for the cards (pointing off) is the hard case for the lines of sight: the hands
+// go towards the targets, into the cameras' view, and rest against the capsules.
 TEST(PipelineOcclusion, AvoidanceKeepsEveryTargetVisibleWhereTheArmsOtherwiseHideThem) {
   pointguard::testing::ScratchDir dir;
+  const std::string reaching = dir.File("reaching.yaml");
+  std::ofstream(reaching) << "controller: {pointing: 0}\n";
   std::ostringstream console;
-  const nlohmann::json on = RunPipeline(DemoScenario(dir.File("on"), true), console);
-  const nlohmann::json off = RunPipeline(DemoScenario(dir.File("off"), false), console);
+  const nlohmann::json on = RunPipeline(DemoScenario(dir.File("on"), true, reaching), console);
+  const nlohmann::json off = RunPipeline(DemoScenario(dir.File("off"), false, reaching), console);
+  ASSERT_EQ(on["params"]["pointing"], false);
   ASSERT_TRUE(on["target_visible_fraction"].is_number());
   ASSERT_TRUE(off["target_visible_fraction"].is_number());
   EXPECT_EQ(on["target_visible_fraction"].get<double>(), 1.0)
@@ -161,6 +168,26 @@ TEST(PipelineOcclusion, AvoidanceKeepsEveryTargetVisibleWhereTheArmsOtherwiseHid
   ASSERT_GT(t1 - t0, 1e9);
   std::printf("f(d) total variation after 2 s: %.3f per second\n", variation / ((t1 - t0) * 1e-9));
   EXPECT_LT(variation / ((t1 - t0) * 1e-9), 0.8) << "f(d) ripples: the hands do not rest against the capsules";
+}
+
+// The demo's configuration: the cards are beyond the arms' reach, so the hands point at them
+// (control/pointing.h) from outside the lines of sight.
+TEST(PipelineOcclusion, PointingAtCardsOutOfReachKeepsThemVisibleWithinFiveDegrees) {
+  pointguard::testing::ScratchDir dir;
+  std::ostringstream console;
+  const nlohmann::json run = RunPipeline(DemoScenario(dir.File("run"), true), console);
+  ASSERT_EQ(run["params"]["pointing"], true);
+  EXPECT_EQ(run["target_visible_fraction"].get<double>(), 1.0);
+  EXPECT_EQ(run["lost_target_ticks"], 0);
+  EXPECT_EQ(run["penetrations"], 0);
+  for (const char* hand : {"right", "left"}) {
+    const nlohmann::json& error = run["pointing_true_error_deg"][hand];
+    ASSERT_TRUE(error["median"].is_number()) << hand;
+    std::printf("%s hand pointing error: median %.3f, p95 %.2f degrees\n", hand, error["median"].get<double>(),
+                error["p95"].get<double>());
+    EXPECT_LE(error["median"].get<double>(), 5.0) << hand;
+    EXPECT_GT(error["ticks"].get<std::int64_t>(), 0) << hand;
+  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "pointguard/app/pipeline/closed_loop.h"
 
 #include <cmath>
+#include <numbers>
 #include <string>
 
 
@@ -88,13 +89,21 @@ void ClosedLoop::Tick(std::int64_t tick, std::int64_t t_ns, std::int64_t start_n
     gaze_on_[h] = r.gaze_capsule_on[h];
     const bool has_goal = controller.has_target(control::kHands[h]);
     lost = lost || (has_goal && track_state_[h] == perception::TrackState::kLost);
+    pointing_rad_[h].reset();
+    true_pointing_rad_[h].reset();
     if (has_goal) {
       metrics_.error_sum_m[h] += r.error_m[h];
       ++metrics_.error_ticks[h];
+      pointing_rad_[h] = control::PointingErrorRad(r.p_W_shoulder[h], r.p_W_hand[h], controller.target(control::kHands[h]));
+      metrics_.pointing_urad[h].Add(std::llround(*pointing_rad_[h] * 1e6));
     }
     if (p_W_true_[h]) {
       metrics_.true_error_sum_m[h] += (r.p_W_hand[h] - *p_W_true_[h]).norm();
       ++metrics_.true_error_ticks[h];
+      if (has_goal) {
+        true_pointing_rad_[h] = control::PointingErrorRad(r.p_W_shoulder[h], r.p_W_hand[h], *p_W_true_[h]);
+        metrics_.true_pointing_urad[h].Add(std::llround(*true_pointing_rad_[h] * 1e6));
+      }
     }
   }
   if (lost) ++metrics_.lost_ticks;
@@ -111,8 +120,13 @@ std::vector<std::string> ClosedLoop::LogColumns(bool with_truth) const {
     }
   }
   for (const char* c : {"track_right", "track_left", "yellow_pairs", "avoid_rows", "filter_active",
-                        "filter_correction", "gaze_right_on", "gaze_left_on", "gaze_error_rad", "status"}) {
+                        "filter_correction", "gaze_right_on", "gaze_left_on", "gaze_error_rad", "status",
+                        "point_right_deg", "point_left_deg"}) {
     columns.emplace_back(c);
+  }
+  if (with_truth) {
+    columns.emplace_back("point_true_right_deg");
+    columns.emplace_back("point_true_left_deg");
   }
   for (const control::Joint& joint : model_.joints()) columns.push_back("q_" + joint.name);
   for (const control::Joint& joint : model_.joints()) columns.push_back("qdot_" + joint.name);
@@ -158,6 +172,15 @@ void ClosedLoop::FillRow(LogRow& row, bool with_truth) const {
   row.Set(c++, r.gaze_capsule_on[1] ? 1 : 0);
   row.Set(c++, r.gaze_error_rad);
   row.Set(c++, control::StepStatusName(r.status));
+  constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+  const auto angle = [&](const std::optional<double>& rad) {
+    if (rad) row.Set(c, kDegPerRad * *rad);  // no goal: an empty cell
+    ++c;
+  };
+  for (const auto& rad : pointing_rad_) angle(rad);
+  if (with_truth) {
+    for (const auto& rad : true_pointing_rad_) angle(rad);
+  }
   const Eigen::VectorXd& q_stepped = loop_.q_stepped();
   for (Eigen::Index j = 0; j < q_stepped.size(); ++j) row.Set(c++, q_stepped[j]);
   for (Eigen::Index j = 0; j < r.qdot.size(); ++j) row.Set(c++, r.qdot[j]);

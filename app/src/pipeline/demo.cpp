@@ -47,9 +47,20 @@ nlohmann::json Side(const nlohmann::json& run) {
           {"detection_rate", run["detection_rate"]},
           {"lost_target_ticks", run["lost_target_ticks"]},
           {"hand_true_target_error_mean_m", run["hand_true_target_error_mean_m"]},
+          {"pointing_true_error_deg", run["pointing_true_error_deg"]},
           {"penetrations", run["penetrations"]},
           {"min_distance_m", run["min_distance_m"]},
           {"min_gaze_clearance_m", run["min_gaze_clearance_m"]}};
+}
+
+// [deg] the demo's bound on each hand's median pointing error against the true target.
+constexpr double kPointingMedianBoundDeg = 5.0;
+
+// The worse hand's median pointing error against the true target, +inf when a hand has none.
+double WorstPointingMedianDeg(const nlohmann::json& run) {
+  nlohmann::json medians = nlohmann::json::object();
+  for (const char* hand : {"right", "left"}) medians[hand] = run["pointing_true_error_deg"][hand]["median"];
+  return WorstOfHands(medians);
 }
 
 std::string Percent(const nlohmann::json& v) {
@@ -83,6 +94,7 @@ int RunClosedLoopDemo(const DemoOptions& options, std::ostream& console) {
   demo["occlusion_avoidance_on"] = Side(main);
   const double rmse_ratio = WorstOfHands(main["tracking_rmse_depth_ratio"]);
   demo["tracking_rmse_depth_ratio_bound"] = kCleanTrackingRmseDepthRatio;
+  demo["pointing_median_bound_deg"] = kPointingMedianBoundDeg;
   struct Check {
     const char* what;
     bool ok;
@@ -91,7 +103,8 @@ int RunClosedLoopDemo(const DemoOptions& options, std::ostream& console) {
       {"0 penetrations", main["penetrations"].get<std::int64_t>() == 0},
       {"100% target visibility with occlusion avoidance", main["target_visible_fraction"].is_number() &&
                                                               main["target_visible_fraction"].get<double>() == 1.0},
-      {"tracking RMSE <= 0.2% of depth", rmse_ratio <= kCleanTrackingRmseDepthRatio}};
+      {"tracking RMSE <= 0.2% of depth", rmse_ratio <= kCleanTrackingRmseDepthRatio},
+      {"median pointing error <= 5 degrees", WorstPointingMedianDeg(main) <= kPointingMedianBoundDeg}};
 
   if (options.compare && !StopRequested()) {
     RunOptions off = on;
@@ -126,6 +139,12 @@ int RunClosedLoopDemo(const DemoOptions& options, std::ostream& console) {
     row("frames hidden (right, left)", hidden(main), hidden(without));
     row("ticks with a target lost", main["lost_target_ticks"].dump(), without["lost_target_ticks"].dump());
     row("mean |hand - true target|", mm(error_on), mm(error_off));
+    const auto deg = [](double value) {
+      std::ostringstream text;
+      text << std::fixed << std::setprecision(2) << value << " deg";
+      return text.str();
+    };
+    row("median pointing error, worse hand", deg(WorstPointingMedianDeg(main)), deg(WorstPointingMedianDeg(without)));
     console << "  cost of occlusion avoidance in hand-target error: " << mm(error_on - error_off) << "\n";
   }
   if (options.check_replay && !StopRequested()) {

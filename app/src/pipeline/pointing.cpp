@@ -25,6 +25,7 @@ void ApplyPointingDefaults(const datasets::TargetsDescription& targets, const ca
   config.gaze_radius = std::max(0.5 * rig.BaselineM(), PrintedTagHalfDiagonalM(targets)) + kGazeTrackingMarginM;
   config.gaze_margin = 0.0;
   config.grasp_radius = 0.0;
+  config.pointing = true;  // cards beyond the arm's reach are pointed at, not reached for
   if (head_mounted) {
     config.torso_rotation_mobility = 0.0;
     config.torso_translation_mobility = 0.0;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <string>
 
 #include "pointguard/app/record/summary.h"
@@ -39,6 +40,19 @@ nlohmann::json RunBlock(const RunSetup& s) {
 
 // The mean of `sum` over `n` samples, null without samples.
 nlohmann::json Mean(double sum, std::int64_t n) { return n > 0 ? nlohmann::json(sum / static_cast<double>(n)) : nlohmann::json(nullptr); }
+
+// {right: {median, p95, ticks}, left: ...} in degrees; null quantiles without samples.
+nlohmann::json PointingJson(const std::array<BinnedQuantiles, kNumHands>& urad) {
+  nlohmann::json json = nlohmann::json::object();
+  for (std::size_t h = 0; h < kNumHands; ++h) {
+    const auto deg = [&](double q) {
+      return urad[h].count() > 0 ? nlohmann::json(1e-6 * static_cast<double>(urad[h].Quantile(q)) * 180.0 / std::numbers::pi)
+                                 : nlohmann::json(nullptr);
+    };
+    json[control::HandName(control::kHands[h])] = {{"median", deg(0.5)}, {"p95", deg(0.95)}, {"ticks", urad[h].count()}};
+  }
+  return json;
+}
 
 }  // namespace
 
@@ -88,6 +102,8 @@ void AddRunSummary(const RunSetup& s, const ClosedLoop& loop, const Recorder& re
   }
   summary["hand_target_error_mean_m"] = err;          // hand vs its goal (the tracked target)
   summary["hand_true_target_error_mean_m"] = true_err;  // hand vs the true target
+  summary["pointing_error_deg"] = PointingJson(m.pointing_urad);            // at the shoulder, vs the tracked target
+  summary["pointing_true_error_deg"] = PointingJson(m.true_pointing_urad);  // vs the true target
   const double wall_s = summary.at("wall_s").get<double>();
   const double run_s = 1e-9 * static_cast<double>(lm.ticks) * s.config.controller.dt * 1e9;
   summary["run_s"] = run_s;
@@ -110,6 +126,13 @@ void PrintRunSummary(const nlohmann::json& s, std::ostream& out) {
     return "right " + (v.contains("right") && v["right"].is_number() ? num(scale * v["right"].get<double>()) : std::string("-")) +
            unit + ", left " + (v.contains("left") && v["left"].is_number() ? num(scale * v["left"].get<double>()) : std::string("-")) + unit;
   };
+  const auto pointing = [&](const nlohmann::json& v) {
+    std::string text;
+    for (const char* hand : {"right", "left"}) {
+      text += std::string(text.empty() ? "" : ", ") + hand + " " + num(v[hand]["median"], 3) + " (" + num(v[hand]["p95"], 3) + ") deg";
+    }
+    return text;
+  };
   const nlohmann::json& run = s["run"];
   out << "----------------------------------------------------------------------\n"
       << "pointguard run: " << run["source"].get<std::string>() << " '" << run["input"].get<std::string>() << "', "
@@ -126,6 +149,8 @@ void PrintRunSummary(const nlohmann::json& s, std::ostream& out) {
   if (s.contains("lateness_us")) out << " (" << num(100 * s["miss_fraction"].get<double>(), 3) << "%), wake-up lateness p99 " << num(s["lateness_us"]["p99"]) << " us";
   out << "\n  hand error  to goal " << hands(s["hand_target_error_mean_m"], 1000, " mm") << "; to true target "
       << hands(s["hand_true_target_error_mean_m"], 1000, " mm") << "\n"
+      << "  pointing    at the shoulder, median (p95) vs " << (run["has_truth"].get<bool>() ? "true" : "tracked") << " target: "
+      << pointing(s[run["has_truth"].get<bool>() ? "pointing_true_error_deg" : "pointing_error_deg"]) << "\n"
       << "  DDS         " << (s["dds"]["enabled"].get<bool>() ? s["dds"]["network"].get<std::string>() + ", " + std::to_string(s["dds"]["joint_states_written"].get<std::uint64_t>()) + " joint states written" : std::string("off")) << "\n"
       << "----------------------------------------------------------------------\n";
 }

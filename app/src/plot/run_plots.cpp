@@ -113,7 +113,7 @@ std::optional<Figure> HandErrorFigure(const LogTable& log, const std::string& ti
   if (!log.HasColumn("err_right_m") && !log.HasColumn("err_left_m")) return std::nullopt;
   const std::vector<double> t_s = SecondsFromStart(log);
   Figure figure{.title = title, .x_label = "t [s]"};
-  Panel panel{.y_label = "hand-target error [mm]"};
+  Panel panel{.y_label = "hand-goal error [mm]"};
   if (log.HasColumn("err_right_m")) {
     panel.series.push_back({.label = "right hand", .x = t_s,
                             .y = Scaled(log.Doubles("err_right_m"), kMmPerM), .color = kBlue});
@@ -124,6 +124,18 @@ std::optional<Figure> HandErrorFigure(const LogTable& log, const std::string& ti
   }
   panel.references.push_back({.y = 0.0, .color = kGrey, .style = LineStyle::kSolid});
   figure.panels.push_back(std::move(panel));
+  // The pointing error at the shoulder, against the true targets when the log has them.
+  const bool truth = log.HasColumn("point_true_right_deg") || log.HasColumn("point_true_left_deg");
+  const std::string prefix = truth ? "point_true_" : "point_";
+  Panel pointing{.y_label = std::string("pointing error vs ") + (truth ? "true" : "tracked") + " target [deg]"};
+  for (const auto& [hand, color] : {std::pair{"right", kBlue}, std::pair{"left", kOrange}}) {
+    const std::string column = prefix + hand + "_deg";
+    if (log.HasColumn(column)) pointing.series.push_back({.label = std::string(hand) + " hand", .x = t_s, .y = log.Doubles(column), .color = color});
+  }
+  if (!pointing.series.empty()) {
+    pointing.references.push_back({.y = 0.0, .color = kGrey, .style = LineStyle::kSolid});
+    figure.panels.push_back(std::move(pointing));
+  }
   return figure;
 }
 
@@ -177,7 +189,7 @@ std::vector<std::string> PlotRun(const std::string& run_dir, const std::string& 
   WritePng(fig7.string(),
            RenderFigure(Fig7Figure(log, params, "Virtual force, closest distance and blending (" + run_name + ")")));
   written.push_back(fig7.string());
-  if (auto figure = HandErrorFigure(log, "Hand-target error (" + run_name + ")")) {
+  if (auto figure = HandErrorFigure(log, "Hand-goal and pointing error (" + run_name + ")")) {
     written.push_back((out_dir / "hand_error.png").string());
     WritePng(written.back(), RenderFigure(*figure));
   }

@@ -25,6 +25,7 @@
 #include "pointguard/app/pipeline/lost_target.h"
 #include "pointguard/app/pipeline/target_handoff.h"
 #include "pointguard/app/record/log_row.h"
+#include "pointguard/app/runtime/binned_quantiles.h"
 #include "pointguard/app/runtime/latency_stats.h"
 #include "pointguard/control/controller.h"
 #include "pointguard/perception/tracker.h"
@@ -44,6 +45,13 @@ struct ClosedLoopMetrics {
   std::array<double, control::kNumHands> true_error_sum_m{};  // |hand - true target|, when known
   std::array<std::int64_t, control::kNumHands> true_error_ticks{};
   LatencyStats step_time;           // wall time of Controller::Step [ns] (never in the log)
+  // [urad] each hand's pointing error (control/pointing.h) over the ticks it has a goal:
+  // against the target it was given, and against the true target when the run knows it.
+  std::array<BinnedQuantiles, control::kNumHands> pointing_urad{PointingStats(), PointingStats()};
+  std::array<BinnedQuantiles, control::kNumHands> true_pointing_urad{PointingStats(), PointingStats()};
+
+  // 0.1 mrad (0.006 degree) bins over [0, pi].
+  static BinnedQuantiles PointingStats() { return BinnedQuantiles(100, 3'141'593); }
 };
 
 class ClosedLoop {
@@ -90,6 +98,7 @@ class ClosedLoop {
   std::array<perception::TrackState, control::kNumHands> track_state_{};
   std::array<std::optional<Eigen::Vector3d>, control::kNumHands> p_W_true_{};
   std::array<bool, control::kNumHands> gaze_on_{};
+  std::array<std::optional<double>, control::kNumHands> pointing_rad_{}, true_pointing_rad_{};  // this tick's
   TargetHandoff last_;  // the latest hand-off, aged at every tick
   bool has_last_ = false;
   std::int64_t tick_ = -1;

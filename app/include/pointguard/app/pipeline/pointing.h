@@ -4,6 +4,7 @@
 // every line of sight from either eye (b/2 from its start) to the printed tag (r_tag, the
 // half-diagonal of its whole bitmap), so that the hand stops beside the card's view cone:
 //   gaze_radius = max(b/2, r_tag) + kGazeTrackingMarginM,  gaze_margin = grasp_radius = 0.
+// A card beyond the arm's reach is pointed at (control/pointing.h: pointing on).
 // Head-mounted cameras also keep the torso upright: leaning towards far targets loses the cards
 // from view.
 #include <filesystem>
@@ -22,7 +23,7 @@ inline constexpr double kGazeTrackingMarginM = 0.01;
 // Throws std::invalid_argument for an unknown family or a non-positive tag size.
 double PrintedTagHalfDiagonalM(const datasets::TargetsDescription& targets);
 
-// Sets gaze_radius, gaze_margin and grasp_radius (and, head-mounted, the torso mobilities) of
+// Sets gaze_radius, gaze_margin, grasp_radius, pointing (and, head-mounted, the torso mobilities) of
 // `config` for pointing at `targets` seen through `rig`. A run's --config file is applied
 // after, so every value here can still be overridden.
 void ApplyPointingDefaults(const datasets::TargetsDescription& targets, const calibration::StereoRig& rig,

@@ -11,7 +11,8 @@
 //   zone      text/int    zone of d (not needed by the plots)
 //   closest_a, closest_b  text: segment names of the closest pair (optional: pair switches)
 // Optional:
-//   err_right_m, err_left_m  [m]  hand-target errors       -> hand_error.png
+//   err_right_m, err_left_m  [m]  hand-goal errors         -> hand_error.png
+//   point_[true_]right_deg, point_[true_]left_deg  [deg]  pointing errors -> hand_error.png
 //   target_<s>, true_<s>     [m]  tracked and true targets -> targets.png (one panel per <s>)
 // summary.json: "params": {"d_a": .., "d_b": ..} [m]; 0.04 and 0.01 when absent.
 #include <optional>
