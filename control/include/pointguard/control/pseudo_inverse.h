@@ -96,11 +96,12 @@ class SelectivelyDampedInverse {
  private:
   // Keeps a zero row (an unset task) at a zero output instead of 0/0.
   static constexpr double kFloor = 1e-12;
-  // Inverse iteration: converged when |M x - rho x| <= kTolerance * trace; the shift keeps a
-  // singular M factorisable; past kMaxIterations (eigenvalues too close to separate quickly)
+  // Inverse iteration: converged when |M x - rho x| <= kTolerance * trace; kShift keeps a
+  // singular M factorisable on a cold start; past kMaxIterations (eigenvalues too close to separate quickly)
   // the eigendecomposition takes over.
   static constexpr double kTolerance = 1e-14;
   static constexpr double kShift = 1e-10;
+  static constexpr double kWarmShift = 0.999;  // of the warm start's Rayleigh quotient
   static constexpr int kMaxIterations = 40;
 
   // Adds mu^2 v v^T to `damped` for every eigen-direction (sigma^2, v) of A below eps2, found
@@ -114,13 +115,23 @@ class SelectivelyDampedInverse {
     for (int found = 0; found < Rows; ++found) {
       llt_.compute(M - eps2 * Matrix::Identity());
       if (llt_.info() == Eigen::Success) return true;
-      llt_.compute(M + kShift * scale * Matrix::Identity());
-      if (llt_.info() != Eigen::Success) return false;
       // Any start works: one orthogonal to the smallest direction converges to another, which
       // is lifted in turn, and the smallest is found in a later round. The last call's
-      // direction (the 200 Hz step's J barely moves between calls) needs about six iterations
-      // on the scenarios, against eleven from scratch.
+      // direction (the 200 Hz step's J barely moves between calls) is the start, and its
+      // Rayleigh quotient (never below the smallest eigenvalue) the shift: just under it, M -
+      // shift I is still positive definite at nearly every call and the iteration converges in
+      // about three steps instead of seven (at the shift near 0 of a cold start, eleven).
       TaskVector x = found < num_warm_ ? TaskVector(warm_.col(found)) : TaskVector::LinSpaced(1.0, 2.0).normalized();
+      bool factorised = false;
+      if (found < num_warm_) {
+        const double rho_warm = x.dot(M.lazyProduct(x));
+        llt_.compute(M - (kWarmShift * rho_warm) * Matrix::Identity());
+        factorised = llt_.info() == Eigen::Success;
+      }
+      if (!factorised) {
+        llt_.compute(M + kShift * scale * Matrix::Identity());
+        if (llt_.info() != Eigen::Success) return false;
+      }
       double rho = 0.0;
       bool converged = false;
       for (int iteration = 0; iteration < kMaxIterations && !converged; ++iteration) {
