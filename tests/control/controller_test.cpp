@@ -151,6 +151,39 @@ TEST(PseudoInverse, MatchesItsDefinitionOnBothSidesOfTheDampingThreshold) {
   }
 }
 
+TEST(PseudoInverse, WarmStartsMatchTheDefinitionAlongADriftingAndJumpingSequence) {
+  // One inverse reused call after call, as the 200 Hz step does: its inverse iteration starts
+  // from the last call's directions, shifted to just under their Rayleigh quotients. A slow
+  // drift keeps that shift valid; a jump (the smallest singular value halved, directions
+  // rotated, a direction appearing or leaving) makes it fail and fall back. Every call must
+  // still give the definition's J#.
+  std::mt19937_64 rng(17);
+  const double e = 0.04, max_damping = 0.04;
+  Eigen::Matrix<double, 8, 1> sigma;
+  sigma << 0.3 * e, 0.7 * e, 0.5, 0.7, 1.0, 1.3, 2.0, 4.0;
+  RowsJacobian<8> J = JacobianWithSingularValues(sigma, rng);
+  JointVector w_inv = JointVector::Ones(18);
+  for (int j = 0; j < 18; ++j) w_inv[j] = 0.5 + 0.1 * j;
+  SelectivelyDampedInverse<8> inverse;
+  std::normal_distribution<double> normal;
+  for (int call = 0; call < 400; ++call) {
+    if (call % 50 == 49) {
+      Eigen::Matrix<double, 8, 1> jumped = sigma;
+      jumped[0] *= (call / 50) % 2 == 0 ? 0.5 : 3.0;   // deeper, or out of the damped range
+      J = JacobianWithSingularValues(jumped, rng);     // and new directions
+    } else {
+      for (int i = 0; i < J.rows(); ++i)
+        for (int j = 0; j < J.cols(); ++j) J(i, j) += 1e-4 * normal(rng);
+    }
+    const Eigen::Matrix<double, 8, 1> y = Eigen::Matrix<double, 8, 1>::Random();
+    inverse.Compute(J, w_inv, e, max_damping);
+    JointVector x(18);
+    inverse.Apply(y, x);
+    const JointVector reference = ReferenceSelectivelyDamped(J, w_inv, e, max_damping, y);
+    ASSERT_LT((x - reference).norm(), 1e-9 * (1.0 + reference.norm())) << "call " << call;
+  }
+}
+
 TEST(PseudoInverse, IsContinuousWhereTheDampingStarts) {
   // Sweeping the smallest singular value through epsilon crosses from the eigen path to the
   // Cholesky shortcut; the output must not jump there.
