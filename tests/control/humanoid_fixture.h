@@ -8,7 +8,7 @@
 
 namespace pointguard::control::testing {
 
-inline const RobotModel& Humanoid() { return ::pointguard::testing::Humanoid(); }
+using ::pointguard::testing::Humanoid;  // one entity, however a test names it
 
 // Uniform in [lower, upper] for every joint.
 inline Eigen::VectorXd RandomConfiguration(const RobotModel& model, std::mt19937_64& rng) {

@@ -1,7 +1,7 @@
 # Unit, property and golden tests of robot_sim/: every *_test.cpp here goes into one binary.
 file(GLOB POINTGUARD_ROBOT_SIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 if(POINTGUARD_ROBOT_SIM_TESTS)
-  pointguard_add_gtest(robot_sim_tests SOURCES ${POINTGUARD_ROBOT_SIM_TESTS} LIBS pointguard::robot_sim GTest::gmock ALLOCATION_COUNTER PCH <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp>)
+  pointguard_add_gtest(robot_sim_tests SOURCES ${POINTGUARD_ROBOT_SIM_TESTS} LIBS pointguard::robot_sim pointguard_test_robot_files GTest::gmock ALLOCATION_COUNTER PCH <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp>)
 endif()
 
 # `pointguard scenario` from the command line: the catalogue, a bad name and a missing file

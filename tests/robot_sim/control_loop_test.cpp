@@ -8,6 +8,7 @@
 
 #include "pointguard/robot_sim/control_loop.h"
 #include "pointguard/robot_sim/robot_model_file.h"
+#include "support/robot_files.h"
 #include "support/allocation_counter.h"
 
 namespace pointguard::robot_sim {
@@ -16,11 +17,7 @@ namespace {
 using control::Hand;
 using Eigen::Vector3d;
 
-const control::RobotModel& Humanoid() {
-  static const control::RobotModel model =
-      LoadRobotModel(std::filesystem::path(POINTGUARD_SOURCE_DIR) / "robot_sim" / "models" / "humanoid.yaml");
-  return model;
-}
+using ::pointguard::testing::Humanoid;
 
 control::ControllerConfig Config() { return control::ControllerConfig::FromModel(Humanoid()); }
 

@@ -8,18 +8,16 @@
 #include "pointguard/control/kinematics.h"
 #include "pointguard/robot_sim/reach_benchmark.h"
 #include "pointguard/robot_sim/robot_model_file.h"
+#include "support/robot_files.h"
 
 namespace pointguard::robot_sim {
 namespace {
 
 using Eigen::Vector3d;
 
-const control::RobotModel& Humanoid() {
-  static const control::RobotModel model = LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
-  return model;
-}
+using ::pointguard::testing::Humanoid;
 
-control::ControllerConfig DefaultConfig() { return control::ControllerConfig::FromModel(Humanoid()); }
+control::ControllerConfig ReachConfig() { return control::ControllerConfig::FromModel(Humanoid()); }
 
 // The tips at the rest posture, right then left.
 std::array<Vector3d, 2> RestTips(const ReachSetup& setup) {
@@ -37,7 +35,7 @@ ReachGoal GoalAt(const std::array<Vector3d, 2>& p_W) {
 }
 
 TEST(ReachBenchmark, ArmJointsAreTheJointsBetweenUpperBodyAndTips) {
-  const ReachSetup setup(Humanoid(), DefaultConfig());
+  const ReachSetup setup(Humanoid(), ReachConfig());
   std::vector<std::string> names;
   for (const int j : setup.arm_joints()) names.push_back(Humanoid().joint(j).name);
   EXPECT_EQ(names.size(), 10u) << "5 per arm: 3 shoulder, elbow, wrist";
@@ -50,7 +48,7 @@ TEST(ReachBenchmark, ArmJointsAreTheJointsBetweenUpperBodyAndTips) {
 }
 
 TEST(ReachBenchmark, SampledGoalsLieInTheirSetAtTheirPosture) {
-  const control::ControllerConfig config = DefaultConfig();
+  const control::ControllerConfig config = ReachConfig();
   const ReachSetup setup(Humanoid(), config);
   control::KinematicsWorkspace ws(Humanoid());
   control::CollisionWorld world(Humanoid(), 0, 0, 0);
@@ -80,7 +78,7 @@ TEST(ReachBenchmark, SampledGoalsLieInTheirSetAtTheirPosture) {
 }
 
 TEST(ReachBenchmark, TheSameSeedGivesTheSameGoalAndTrial) {
-  const ReachSetup setup(Humanoid(), DefaultConfig());
+  const ReachSetup setup(Humanoid(), ReachConfig());
   const ReachGoal a = setup.SampleGoal(GoalSet::kNearBody, 42);
   const ReachGoal b = setup.SampleGoal(GoalSet::kNearBody, 42);
   const ReachGoal c = setup.SampleGoal(GoalSet::kNearBody, 43);
@@ -108,7 +106,7 @@ TEST(ReachBenchmark, ClassificationOrdersPenetrationThenReachThenMotion) {
 }
 
 TEST(ReachBenchmark, AGoalBesideTheRestPostureIsReachedAndHeld) {
-  const ReachSetup setup(Humanoid(), DefaultConfig());
+  const ReachSetup setup(Humanoid(), ReachConfig());
   std::array<Vector3d, 2> p = RestTips(setup);
   p[0] += Vector3d(0.10, -0.02, 0.10);
   p[1] += Vector3d(0.10, 0.02, 0.10);
@@ -121,7 +119,7 @@ TEST(ReachBenchmark, AGoalBesideTheRestPostureIsReachedAndHeld) {
 }
 
 TEST(ReachBenchmark, AGoalBeyondTheArmEndsAtAJointLimit) {
-  const ReachSetup setup(Humanoid(), DefaultConfig());
+  const ReachSetup setup(Humanoid(), ReachConfig());
   std::array<Vector3d, 2> p = RestTips(setup);
   p[0] = Vector3d(1.5, -0.2, 1.0);  // far in front: the trunk leans and turns into its limits
   const ReachTrial t = setup.Run(GoalAt(p));
@@ -134,16 +132,16 @@ TEST(ReachBenchmark, AGoalBeyondTheArmEndsAtAJointLimit) {
 // left forearm comes to rest against the chest, 7 cm short. When the controller learns to
 // escape it, take another local minimum from trials.csv.
 TEST(ReachBenchmark, AForearmRestingOnTheChestIsALocalMinimum) {
-  const ReachSetup setup(Humanoid(), DefaultConfig());
+  const ReachSetup setup(Humanoid(), ReachConfig());
   const ReachTrial t = setup.Run(setup.SampleGoal(GoalSet::kFree, 14));
   EXPECT_EQ(t.outcome, ReachOutcome::kLocalMinimum) << ReachOutcomeName(t.outcome) << " " << t.limit_joint;
   EXPECT_GT(t.max_final_error_m(), 0.01);
-  EXPECT_LT(t.closest_distance_m, DefaultConfig().d_a) << t.closest_a << " / " << t.closest_b;
+  EXPECT_LT(t.closest_distance_m, ReachConfig().d_a) << t.closest_a << " / " << t.closest_b;
   EXPECT_EQ(t.penetrations, 0);
 }
 
 TEST(ReachBenchmark, ASlowReferenceStillMovingAtTheEndIsATimeout) {
-  control::ControllerConfig config = DefaultConfig();
+  control::ControllerConfig config = ReachConfig();
   config.trajectory_speed = 0.01;  // m/s: 5.5 s cover 5.5 cm of a 20 cm move
   const ReachSetup setup(Humanoid(), config);
   std::array<Vector3d, 2> p = RestTips(setup);

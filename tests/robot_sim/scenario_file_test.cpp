@@ -6,17 +6,15 @@
 
 #include "pointguard/robot_sim/robot_model_file.h"
 #include "pointguard/robot_sim/scenario_file.h"
+#include "support/robot_files.h"
 
 namespace pointguard::robot_sim {
 namespace {
 
-const control::RobotModel& Humanoid() {
-  static const control::RobotModel model = LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
-  return model;
-}
+using ::pointguard::testing::Humanoid;
 
 // The message of the ScenarioFileError that parsing `yaml` throws ("" when it parses).
-std::string ErrorOf(const std::string& yaml) {
+std::string ScenarioErrorOf(const std::string& yaml) {
   try {
     ParseScenario(yaml, "bad.yaml", Humanoid());
   } catch (const ScenarioFileError& e) {
@@ -90,7 +88,7 @@ TEST(ScenarioFile, MalformedFieldsNameTheFileLineFieldAndValue) {
       {head + "events: [\n", "bad.yaml:3: not valid YAML"},
   };
   for (const auto& [yaml, expected] : cases) {
-    const std::string error = ErrorOf(yaml);
+    const std::string error = ScenarioErrorOf(yaml);
     EXPECT_NE(error.find(expected), std::string::npos) << "for\n" << yaml << "expected '" << expected << "', got '" << error << "'";
   }
 }

@@ -12,6 +12,7 @@
 
 #include "pointguard/robot_sim/robot_model_file.h"
 #include "pointguard/robot_sim/scenario.h"
+#include "support/robot_files.h"
 
 namespace pointguard::robot_sim {
 namespace {
@@ -19,10 +20,7 @@ namespace {
 using control::Hand;
 using Eigen::Vector3d;
 
-const control::RobotModel& Humanoid() {
-  static const control::RobotModel model = LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
-  return model;
-}
+using ::pointguard::testing::Humanoid;
 
 control::ControllerConfig DefaultConfig() { return control::ControllerConfig::FromModel(Humanoid()); }
 

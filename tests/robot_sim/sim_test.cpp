@@ -5,14 +5,12 @@
 
 #include "pointguard/robot_sim/kinematic_sim.h"
 #include "pointguard/robot_sim/robot_model_file.h"
+#include "support/robot_files.h"
 
 namespace pointguard::robot_sim {
 namespace {
 
-const control::RobotModel& Humanoid() {
-  static const control::RobotModel model = LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
-  return model;
-}
+using ::pointguard::testing::Humanoid;
 
 TEST(KinematicSim, IntegratesVelocitiesAtTheControlPeriod) {
   KinematicSim sim(Humanoid(), 0.005);

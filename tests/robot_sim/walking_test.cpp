@@ -6,14 +6,12 @@
 #include "pointguard/control/collision_world.h"
 #include "pointguard/robot_sim/robot_model_file.h"
 #include "pointguard/robot_sim/walking.h"
+#include "support/robot_files.h"
 
 namespace pointguard::robot_sim {
 namespace {
 
-const control::RobotModel& Humanoid() {
-  static const control::RobotModel model = LoadRobotModel(std::string(POINTGUARD_SOURCE_DIR) + "/robot_sim/models/humanoid.yaml");
-  return model;
-}
+using ::pointguard::testing::Humanoid;
 
 TEST(WalkingPattern, WalksTheCommandedDistanceAndStops) {
   WalkCommand command;  // 1.5 m, as in the paper's Fig. 8

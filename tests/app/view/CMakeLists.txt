@@ -3,7 +3,7 @@
 pkg_check_modules(urdfdom REQUIRED IMPORTED_TARGET urdfdom)
 file(GLOB POINTGUARD_VIEW_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 pointguard_add_gtest(view_tests SOURCES ${POINTGUARD_VIEW_TESTS} ALLOCATION_COUNTER
-  LIBS pointguard::app PkgConfig::urdfdom PCH <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp> <nlohmann/json.hpp>)
+  LIBS pointguard::app pointguard_test_robot_files PkgConfig::urdfdom PCH <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp> <nlohmann/json.hpp>)
 
 # view.html of runs, opened by Debian's Chromium (tools/debian-packages.txt). Each run, its page
 # and the browser check are ctest fixtures, so a page is written before a browser opens it.

@@ -10,14 +10,12 @@
 #include "pointguard/app/view/robot_description.h"
 #include "pointguard/robot_sim/head_rig.h"
 #include "pointguard/robot_sim/robot_model_file.h"
+#include "support/robot_files.h"
 
 namespace pointguard::app::view {
 namespace {
 
-const control::RobotModel& Humanoid() {
-  static const control::RobotModel model = robot_sim::LoadRobotModel(robot_sim::DefaultRobotModelPath());
-  return model;
-}
+using ::pointguard::testing::Humanoid;
 
 Eigen::Isometry3d FromUrdf(const urdf::Pose& pose) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();

@@ -12,15 +12,13 @@
 #include "pointguard/control/kinematics.h"
 #include "pointguard/robot_sim/robot_model_file.h"
 #include "pointguard/robot_sim/scenario.h"
+#include "support/robot_files.h"
 #include "support/scratch_dir.h"
 
 namespace pointguard::app::view {
 namespace {
 
-const control::RobotModel& Humanoid() {
-  static const control::RobotModel model = robot_sim::LoadRobotModel(robot_sim::DefaultRobotModelPath());
-  return model;
-}
+using ::pointguard::testing::Humanoid;
 
 ViewOptions Options(const std::filesystem::path& run_dir) {
   ViewOptions options;
