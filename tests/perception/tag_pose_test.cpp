@@ -16,7 +16,7 @@
 namespace pointguard::perception {
 namespace {
 
-const std::filesystem::path kVispDir = "/usr/share/visp-images-data/ViSP-images/AprilTag";
+const std::filesystem::path kVispTagDir = "/usr/share/visp-images-data/ViSP-images/AprilTag";
 
 // ground_truth_pose.txt: "36h11_id:_<id>" then "tx ty tz tux tuy tuz" (cMo, theta-u).
 std::map<int, Eigen::Isometry3d> ReadVispPoses(const std::filesystem::path& path) {
@@ -42,9 +42,9 @@ std::map<int, Eigen::Isometry3d> ReadVispPoses(const std::filesystem::path& path
 }
 
 TEST(TagPose, VispAprilTagPosesWithin5mmAnd1Degree) {
-  const cv::Mat grey = cv::imread((kVispDir / "AprilTag.pgm").string(), cv::IMREAD_GRAYSCALE);
-  ASSERT_FALSE(grey.empty()) << "visp-images-data is a set-up dependency: " << kVispDir;
-  const std::map<int, Eigen::Isometry3d> truth = ReadVispPoses(kVispDir / "ground_truth_pose.txt");
+  const cv::Mat grey = cv::imread((kVispTagDir / "AprilTag.pgm").string(), cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(grey.empty()) << "visp-images-data is a set-up dependency: " << kVispTagDir;
+  const std::map<int, Eigen::Isometry3d> truth = ReadVispPoses(kVispTagDir / "ground_truth_pose.txt");
   ASSERT_EQ(truth.size(), 12u);
   calibration::CameraModel camera;
   camera.width_px = grey.cols;

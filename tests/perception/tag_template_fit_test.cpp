@@ -13,14 +13,14 @@ namespace {
 using testing::TagPose;
 using testing::TestCamera;
 
-struct Errors {
+struct TemplateFitErrors {
   double start_rms_px = 0, fitted_rms_px = 0, worst_px = 0;
   int fitted = 0, tags = 0;
 };
 
 // 7 cm tags from 11 to 16 px across, tilted and rotated, anywhere in the image; the fit starts
 // from the true corners moved by up to `start_error_px` (a detector's error at this size).
-Errors FitErrors(const calibration::CameraModel& camera, const testing::TagImageSettings& look,
+TemplateFitErrors FitErrors(const calibration::CameraModel& camera, const testing::TagImageSettings& look,
                  double start_error_px) {
   const calibration::TagFamily family("tag36h11");
   UndistortedPixelMap map(camera);
@@ -30,7 +30,7 @@ Errors FitErrors(const calibration::CameraModel& camera, const testing::TagImage
                                      TagPose(-0.2, -0.3, 2.9, -0.3, -0.3, -2.5), TagPose(0.05, 0.1, 2.6, 0.0, 0.0, 0.0)};
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> offset(-start_error_px, start_error_px);
-  Errors errors;
+  TemplateFitErrors errors;
   double start_sq = 0, fitted_sq = 0;
   int id = 3;
   for (const Eigen::Isometry3d& X_CT : poses) {
@@ -61,7 +61,7 @@ Errors FitErrors(const calibration::CameraModel& camera, const testing::TagImage
 TEST(TagTemplateFit, CleanSmallTagsGiveCornersWithinTwentyFifthOfAPixel) {
   testing::TagImageSettings look;
   look.blur_sigma_px = 0.5;
-  const Errors errors = FitErrors(TestCamera(-0.05, 0), look, 0.3);
+  const TemplateFitErrors errors = FitErrors(TestCamera(-0.05, 0), look, 0.3);
   EXPECT_EQ(errors.fitted, errors.tags);
   EXPECT_LT(errors.fitted_rms_px, 0.04) << "from " << errors.start_rms_px << " px";
   EXPECT_LT(errors.worst_px, 0.08);
@@ -71,7 +71,7 @@ TEST(TagTemplateFit, NoiseAndBlurKeepSmallTagCornersWithinTwelfthOfAPixel) {
   testing::TagImageSettings look;
   look.blur_sigma_px = 0.8;
   look.noise_sigma = 2;
-  const Errors errors = FitErrors(TestCamera(-0.05, 0), look, 0.3);
+  const TemplateFitErrors errors = FitErrors(TestCamera(-0.05, 0), look, 0.3);
   EXPECT_EQ(errors.fitted, errors.tags);
   EXPECT_LT(errors.fitted_rms_px, 0.08) << "from " << errors.start_rms_px << " px";
 }
@@ -79,7 +79,7 @@ TEST(TagTemplateFit, NoiseAndBlurKeepSmallTagCornersWithinTwelfthOfAPixel) {
 TEST(TagTemplateFit, StrongBarrelDistortionIsFittedInUndistortedCoordinates) {
   testing::TagImageSettings look;
   look.blur_sigma_px = 0.5;
-  const Errors errors = FitErrors(TestCamera(-0.28, 0.07), look, 0.3);
+  const TemplateFitErrors errors = FitErrors(TestCamera(-0.28, 0.07), look, 0.3);
   EXPECT_EQ(errors.fitted, errors.tags);
   EXPECT_LT(errors.fitted_rms_px, 0.04) << "from " << errors.start_rms_px << " px";
 }

@@ -12,7 +12,6 @@
 namespace pointguard::robot_model {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 // A 0.2 m forearm shell along -z: an 8-corner prism, as an OBJ.
 constexpr const char* kForearmObj = R"(# forearm
@@ -109,8 +108,8 @@ TEST_F(SecondRobot, ImportsWithEveryKindOfGeometryAndNoSrdf) {
   EXPECT_EQ(model.joint(model.JointIndex("r_wrist")).group, "right_arm");
   EXPECT_FALSE(model.joint(model.JointIndex("r_wrist")).avoidance);
   // Continuous: +-pi. URDF speeds above the native arm's 2.5 rad/s are capped.
-  EXPECT_DOUBLE_EQ(model.joint(model.JointIndex("r_wrist")).lower, -kPi);
-  EXPECT_DOUBLE_EQ(model.joint(model.JointIndex("r_wrist")).upper, kPi);
+  EXPECT_DOUBLE_EQ(model.joint(model.JointIndex("r_wrist")).lower, -std::numbers::pi);
+  EXPECT_DOUBLE_EQ(model.joint(model.JointIndex("r_wrist")).upper, std::numbers::pi);
   EXPECT_DOUBLE_EQ(model.joint(model.JointIndex("r_shoulder")).velocity, 2.5);
   // Segments: pelvis (with the locked leg separate), chest, 3 per arm.
   EXPECT_EQ(model.segments().size(), 2u + 1u + 6u);
