@@ -7,7 +7,7 @@
 
 namespace {
 
-const bool kRegistered = pointguard::app::RegisterCommand(
+const bool kCalibrateRegistered = pointguard::app::RegisterCommand(
     "calibrate", "stereo calibration from image pairs of a chessboard or AprilTag grid",
     [](CLI::App& cmd) {
       auto opts = std::make_shared<pointguard::app::CalibrateOptions>();

@@ -59,7 +59,7 @@ std::vector<pointguard::app::dds::KnownTarget> ParseTargets(const std::vector<st
   return targets;
 }
 
-const bool kRegistered = pointguard::app::RegisterCommand(
+const bool kControlNodeRegistered = pointguard::app::RegisterCommand(
     "control-node",
     "the 200 Hz controller on the simulated robot: Targets and Commands in, state out, over DDS",
     [](CLI::App& cmd) {

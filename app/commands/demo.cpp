@@ -13,7 +13,7 @@ namespace {
 
 namespace app = pointguard::app;
 
-const bool kRegistered = app::RegisterCommand(
+const bool kDemoRegistered = app::RegisterCommand(
     "demo", "the paper's interactive pointing experiment, vision in the loop, outputs in ./out",
     [](CLI::App& cmd) -> app::CommandRunner {
       auto options = std::make_shared<app::DemoOptions>();

@@ -15,7 +15,7 @@ struct DetectOptions {
   pointguard::calibration::AprilTagDetectorSettings settings;  // libapriltag's defaults
 };
 
-const bool kRegistered = pointguard::app::RegisterCommand(
+const bool kDetectRegistered = pointguard::app::RegisterCommand(
     "detect", "AprilTag detections of images as JSON lines", [](CLI::App& cmd) {
       auto opts = std::make_shared<DetectOptions>();
       auto& s = opts->settings;

@@ -39,7 +39,7 @@ int RunGenerate(const GenerateOptions& options) {
   return 0;
 }
 
-const bool kRegistered = pointguard::app::RegisterCommand(
+const bool kGenerateRegistered = pointguard::app::RegisterCommand(
     "generate", "write a synthetic stereo dataset (ASL/EuRoC layout) with ground truth",
     [](CLI::App& cmd) {
       auto opts = std::make_shared<GenerateOptions>();

@@ -8,7 +8,7 @@
 
 namespace {
 
-const bool kRegistered = pointguard::app::RegisterCommand(
+const bool kModelRegistered = pointguard::app::RegisterCommand(
     "model", "inspect a robot model: `model check --model ROBOT.yaml --out DIR`", [](CLI::App& cmd) {
       cmd.require_subcommand(1);
       CLI::App* check = cmd.add_subcommand(

@@ -14,7 +14,7 @@ struct MonitorCommandOptions {
   pointguard::app::dds::DdsCliOptions dds;
 };
 
-const bool kRegistered = pointguard::app::RegisterCommand(
+const bool kMonitorRegistered = pointguard::app::RegisterCommand(
     "monitor", "subscribe to the DDS topics and print their rates and last values",
     [](CLI::App& cmd) {
       auto opts = std::make_shared<MonitorCommandOptions>();

@@ -53,7 +53,7 @@ std::string MotionNames() {
   return names;
 }
 
-const bool kRegistered = pointguard::app::RegisterCommand(
+const bool kPerceptionNodeRegistered = pointguard::app::RegisterCommand(
     "perception-node",
     "stereo AprilTag perception of a dataset, cameras or the sim, in real time, publishing the targets over DDS",
     [](CLI::App& cmd) {

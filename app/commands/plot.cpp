@@ -14,7 +14,7 @@ struct PlotOptions {
   std::string out;
 };
 
-const bool kRegistered = pointguard::app::RegisterCommand(
+const bool kPlotRegistered = pointguard::app::RegisterCommand(
     "plot", "virtual force, closest distance and blending plots of a run (Fig. 7) as PNG",
     [](CLI::App& cmd) {
       auto opts = std::make_shared<PlotOptions>();

@@ -82,7 +82,7 @@ int RunReachCommand(const ReachCommandOptions& o) {
   return 0;
 }
 
-const bool kRegistered = app::RegisterCommand(
+const bool kReachRegistered = app::RegisterCommand(
     "reach", "reaching benchmark: success on goal pairs the robot can reach, per avoidance mode", [](CLI::App& cmd) {
       auto o = std::make_shared<ReachCommandOptions>();
       cmd.add_option("--out", o->out, "output directory for summary.json, trials.csv and final_error.png")

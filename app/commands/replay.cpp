@@ -7,7 +7,7 @@
 
 namespace {
 
-const bool kRegistered = pointguard::app::RegisterCommand(
+const bool kReplayRegistered = pointguard::app::RegisterCommand(
     "replay", "re-run a recorded run and compare its log bit for bit", [](CLI::App& cmd) {
       auto opts = std::make_shared<pointguard::app::ReplayOptions>();
       cmd.add_option("run_dir", opts->run_dir, "recorded run directory (log.csv, summary.json)")

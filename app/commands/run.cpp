@@ -62,9 +62,9 @@ int RunCommand(RunCommandOptions o) {
   return summary["penetrations"].get<std::int64_t>() == 0 ? 0 : 1;
 }
 
-const bool kReplayRegistered = app::RegisterRunReplay();
+const bool kRunReplayRegistered = app::RegisterRunReplay();
 
-const bool kRegistered = app::RegisterCommand(
+const bool kRunRegistered = app::RegisterCommand(
     "run", "the full pipeline closed loop: stereo source -> perception -> controller -> simulated robot",
     [](CLI::App& cmd) -> app::CommandRunner {
       auto o = std::make_shared<RunCommandOptions>();

@@ -84,7 +84,7 @@ int RunScenarioCommand(const ScenarioOptions& o) {
   return 1;
 }
 
-const bool kRegistered = pointguard::app::RegisterCommand(
+const bool kScenarioRegistered = pointguard::app::RegisterCommand(
     "scenario", "controller-only simulation of a paper experiment, or the random safety campaign", [](CLI::App& cmd) {
       auto o = std::make_shared<ScenarioOptions>();
       cmd.add_option("name", o->name, "scenario name (see --list) or scenario YAML file (robot_sim/scenarios/example.yaml)");

@@ -57,7 +57,7 @@ int RunTrackCommand(TrackCommandOptions& options) {
   return 0;
 }
 
-const bool kRegistered = pointguard::app::RegisterCommand(
+const bool kTrackRegistered = pointguard::app::RegisterCommand(
     "track", "stereo AprilTag perception on a dataset: targets.csv and summary.json",
     [](CLI::App& cmd) {
       auto opts = std::make_shared<TrackCommandOptions>();

@@ -7,7 +7,7 @@
 
 namespace {
 
-const bool kRegistered = pointguard::app::RegisterCommand(
+const bool kViewRegistered = pointguard::app::RegisterCommand(
     "view", "RUN_DIR/view.html: a recorded run in 3-D in the browser (one self-contained file)", [](CLI::App& cmd) {
       auto opts = std::make_shared<pointguard::app::view::ViewOptions>();
       cmd.add_option("run_dir", opts->run_dir, "a run, demo or scenario output directory (log.csv, summary.json)")
