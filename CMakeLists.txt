@@ -72,6 +72,20 @@ function(pointguard_precompile_headers target)
   endif()
 endfunction()
 
+# Unity batches: each test file and each command instantiates the same Eigen, GoogleTest,
+# nlohmann/json and CLI11 templates again, which a PCH does not save (two thirds of their
+# compile time is template instantiation). Compiling them eight to a translation unit does it
+# once per batch. Files in one batch share a TU, so their file-local names must differ.
+# OFF compiles every file on its own (the way to check that a file includes what it uses).
+option(POINTGUARD_UNITY "Compile the test suites and the command-line tool in unity batches" ON)
+set(POINTGUARD_UNITY_BATCH_SIZE 8 CACHE STRING "source files per unity batch")
+# pointguard_unity_build(TARGET): batches TARGET's sources when POINTGUARD_UNITY is on.
+function(pointguard_unity_build target)
+  if(POINTGUARD_UNITY)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${POINTGUARD_UNITY_BATCH_SIZE})
+  endif()
+endfunction()
+
 # pointguard_add_library(FOLDER DEPENDS a b ... [DEFINITIONS X=1 ...] [PCH <h> ...]): the library of one top-level folder,
 # pointguard::FOLDER, from FOLDER/src/**.cpp with public headers in FOLDER/include/.
 # A folder with no sources yet is an interface target, so dependents configure already.

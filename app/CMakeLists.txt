@@ -38,3 +38,4 @@ target_compile_definitions(pointguard PRIVATE
   POINTGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(pointguard PRIVATE pointguard::app pointguard::warnings)
 pointguard_precompile_headers(pointguard <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp> <nlohmann/json.hpp> <CLI/CLI.hpp>)
+pointguard_unity_build(pointguard)

@@ -19,8 +19,11 @@ function(pointguard_add_gtest name)
   cmake_parse_arguments(ARG "ALLOCATION_COUNTER" "" "SOURCES;LIBS;LABELS;PCH" ${ARGN})
   if(ARG_ALLOCATION_COUNTER)
     list(APPEND ARG_SOURCES ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp)
+    # It replaces the global operator new: on its own, not batched with a test's code.
+    set_source_files_properties(${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
   endif()
   add_executable(${name} ${ARG_SOURCES})
+  pointguard_unity_build(${name})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main pointguard::warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # "support/scratch_dir.h"
   list(LENGTH ARG_SOURCES n_sources)
