@@ -84,10 +84,10 @@ Controller::Controller(const RobotModel& model, const ControllerConfig& config)
                      " end-effectors (right, left); the model declares " + std::to_string(model.end_effectors().size()));
   }
   for (const Hand hand : kHands) {
-    tip_point_[Index(hand)] = model.end_effectors()[Index(hand)].tip_point;
-    arm_[Index(hand)] = ArmOf(model, model.end_effectors()[Index(hand)]);
-    // The hand's thickness, which a pointing goal keeps clear of the gaze capsules.
     const EndEffector& end_effector = model.end_effectors()[Index(hand)];
+    tip_point_[Index(hand)] = end_effector.tip_point;
+    arm_[Index(hand)] = ArmOf(model, end_effector);
+    // The hand's thickness, which a pointing goal keeps clear of the gaze capsules.
     if (!end_effector.limb_segments.empty()) {
       for (const Primitive& primitive : model.segments()[static_cast<size_t>(end_effector.limb_segments[0])].primitives) {
         hand_radius_[Index(hand)] = std::max(hand_radius_[Index(hand)], primitive.radius);
