@@ -20,7 +20,6 @@ using robot_sim::GoalSet;
 using robot_sim::ReachOutcome;
 using robot_sim::ReachTrial;
 
-nlohmann::json Finite(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
 
 nlohmann::json SetJson(const robot_sim::ReachStats& stats) {
   return {{"goals", stats.goals}, {"reached", stats.reached}, {"success_rate", stats.success_rate()}};
@@ -126,7 +125,7 @@ nlohmann::json ReachSummaryJson(const std::vector<ReachTrial>& trials) {
   s["penetrations"] = penetrations;
   s["nan_count"] = nan_count;
   s["joint_limit_violations"] = violations;
-  s["min_distance_m"] = Finite(min_distance);
+  s["min_distance_m"] = FiniteOrNull(min_distance);
   s["peak_joint_acceleration"] = {{"median", robot_sim::Quantile(accelerations, 0.5)},
                                   {"max", accelerations.empty() ? 0.0 : *std::max_element(accelerations.begin(), accelerations.end())}};
   s["peak_joint_jerk"] = {{"median", robot_sim::Quantile(jerks, 0.5)},

@@ -16,7 +16,6 @@ namespace {
 using control::Hand;
 
 // JSON has no infinity: a distance that was never measured is null.
-nlohmann::json Finite(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
 
 std::vector<std::string> LogColumns(const control::RobotModel& model) {
   std::vector<std::string> columns = {"t_ns", "tick", "d_m", "force_mps", "f_d", "zone", "closest_a", "closest_b",
@@ -108,7 +107,7 @@ nlohmann::json ScenarioSummaryJson(const robot_sim::ScenarioRun& run) {
   if (run.spec().seed != 0) s["seed"] = run.spec().seed;
   s["ticks"] = m.ticks;
   s["duration_s"] = run.spec().duration;
-  s["min_distance_m"] = Finite(m.min_distance_m);
+  s["min_distance_m"] = FiniteOrNull(m.min_distance_m);
   s["penetrations"] = m.penetrations;
   s["nan_count"] = m.nan_count;
   s["joint_limit_violations"] = m.joint_limit_violations;
@@ -123,8 +122,8 @@ nlohmann::json ScenarioSummaryJson(const robot_sim::ScenarioRun& run) {
                           {"peak_joint_acceleration", smooth.peak_acceleration},
                           {"peak_joint_jerk", smooth.peak_jerk}};
   s["gaze_capsules"] = run.spec().gaze_capsules;
-  s["min_gaze_clearance_m"] = Finite(m.min_gaze_clearance_m);
-  s["min_object_distance_m"] = Finite(m.min_object_distance_m);
+  s["min_gaze_clearance_m"] = FiniteOrNull(m.min_gaze_clearance_m);
+  s["min_object_distance_m"] = FiniteOrNull(m.min_object_distance_m);
   s["step_time_us"] = StepTimesJson(m.step_times_us);
   s["params"] = ControllerParamsJson(run.controller().config());
   return s;
@@ -186,7 +185,7 @@ nlohmann::json RunCampaign(const control::RobotModel& model, const control::Cont
   s["ticks"] = ticks;
   s["walking_trials"] = walking;
   s["penetrations"] = penetrations;
-  s["min_distance_m"] = Finite(min_distance);
+  s["min_distance_m"] = FiniteOrNull(min_distance);
   s["nan_count"] = nan_count;
   s["joint_limit_violations"] = violations;
   s["invalid_steps"] = invalid;

@@ -13,7 +13,6 @@ namespace {
 
 using control::kNumHands;
 
-nlohmann::json Finite(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
 
 nlohmann::json RunBlock(const RunSetup& s) {
   nlohmann::json run = {{"kind", "run"},
@@ -85,9 +84,9 @@ void AddRunSummary(const RunSetup& s, const ClosedLoop& loop, const Recorder& re
   summary["perception"] = perception;
   summary["ticks"] = lm.ticks;
   summary["handoffs"] = m.handoffs;
-  summary["min_distance_m"] = Finite(lm.min_self_distance_m);
+  summary["min_distance_m"] = FiniteOrNull(lm.min_self_distance_m);
   summary["penetrations"] = lm.self_penetrations;
-  summary["min_gaze_clearance_m"] = Finite(lm.min_virtual_distance_m);
+  summary["min_gaze_clearance_m"] = FiniteOrNull(lm.min_virtual_distance_m);
   summary["invalid_steps"] = lm.invalid_steps;
   summary["joint_limit_violations"] = lm.joint_limit_violations;
   summary["occlusion_state_changes"] = m.occlusion_state_changes;

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "pointguard/app/record/handoff_csv.h"
+#include "pointguard/app/record/summary.h"
 #include "pointguard/app/hands.h"
 
 namespace pointguard::app {
@@ -18,7 +19,6 @@ namespace fs = std::filesystem;
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
-nlohmann::json Finite(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
 
 std::string Exact(double value) {
   char text[32];
@@ -156,7 +156,7 @@ nlohmann::json Recorder::PerceptionJson() const {
     const TargetStats& st = stats_[i];
     const std::string hand(datasets::HandName(described[i].hand));
     const double detection_rate = st.countable > 0 ? static_cast<double>(st.detected_countable) / static_cast<double>(st.countable) : kNan;
-    rate[hand] = Finite(detection_rate);
+    rate[hand] = FiniteOrNull(detection_rate);
     rmse[hand] = st.error_samples > 0 ? nlohmann::json(std::sqrt(st.sq_error_sum / static_cast<double>(st.error_samples))) : nlohmann::json(nullptr);
     rmse_ratio[hand] = st.error_samples > 0 ? nlohmann::json(std::sqrt(st.sq_depth_ratio_sum / static_cast<double>(st.error_samples)))
                                             : nlohmann::json(nullptr);

@@ -7,6 +7,7 @@
 //   summary["realtime"] = RealtimeJson(report);           // what SCHED_FIFO/mlockall gave
 //   summary["step_time_us"] = DurationsJsonUs(step_times); // {"median", "p99", "max"}
 //   WriteJsonFile(out_dir + "/summary.json", summary);
+#include <cmath>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -23,6 +24,9 @@ namespace pointguard::app {
 void WriteJsonFile(const std::string& path, const nlohmann::json& value);
 // Throws std::runtime_error naming the path for unreadable files and JSON syntax errors.
 nlohmann::json ReadJsonFile(const std::string& path);
+
+// The number, or null when it is not finite: JSON has no infinity or NaN.
+inline nlohmann::json FiniteOrNull(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
 
 // {"count", "mean", "median", "p99", "max"} in microseconds (doubles).
 nlohmann::json DurationsJsonUs(const LatencyStats& durations);
