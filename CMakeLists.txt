@@ -77,7 +77,7 @@ endfunction()
 # compile time is template instantiation). Compiling them eight to a translation unit does it
 # once per batch. Files in one batch share a TU, so their file-local names must differ.
 # OFF compiles every file on its own (the way to check that a file includes what it uses).
-option(POINTGUARD_UNITY "Compile the test suites and the command-line tool in unity batches" ON)
+option(POINTGUARD_UNITY "Compile the test suites, the app library and the command-line tool in unity batches" ON)
 set(POINTGUARD_UNITY_BATCH_SIZE 8 CACHE STRING "source files per unity batch")
 # pointguard_unity_build(TARGET): batches TARGET's sources when POINTGUARD_UNITY is on.
 function(pointguard_unity_build target)

@@ -18,6 +18,11 @@ target_link_libraries(pointguard_app
   PUBLIC pointguard::runtime CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE pointguard::warnings)
 pointguard_precompile_headers(pointguard_app <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp> <nlohmann/json.hpp>)
+pointguard_unity_build(pointguard_app)
+# The DDS bridge compiles file by file: Cyclone's and the IDL-generated C headers do not share a
+# translation unit with OpenCV's (redefinitions in imgproc.hpp), and its files share helper names.
+file(GLOB POINTGUARD_APP_DDS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/dds/*.cpp)
+set_source_files_properties(${POINTGUARD_APP_DDS_SOURCES} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 foreach(lib control calibration datasets perception robot_sim robot_model)
   if(TARGET pointguard::${lib})
     target_link_libraries(pointguard_app PUBLIC pointguard::${lib})

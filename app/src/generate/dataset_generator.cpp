@@ -22,13 +22,13 @@ namespace pointguard::app {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using WallClock = std::chrono::steady_clock;
 
 // 2020-09-13T12:26:40Z: EuRoC-like absolute nanosecond stamps, the same on every run.
 constexpr std::int64_t kStartNs = 1'600'000'000'000'000'000;
 constexpr std::array<int, 2> kTagIds = {0, 1};  // right hand's, left hand's
 
-double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+double Seconds(WallClock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 void Validate(const GenerateOptions& o) {
   const auto fail = [](const std::string& option, const std::string& value, const std::string& what) {
@@ -160,7 +160,7 @@ SyntheticSequence::Frame SyntheticSequence::Render(std::size_t k) {
 
 GenerateReport GenerateDataset(const GenerateOptions& options,
                                const std::function<void(std::size_t, std::size_t)>& progress) {
-  const Clock::time_point start = Clock::now();
+  const WallClock::time_point start = WallClock::now();
   const std::clock_t cpu_start = std::clock();
   if (options.out.empty()) throw std::invalid_argument("--out: '' is required");
   SyntheticSequence sequence(options);
@@ -172,9 +172,9 @@ GenerateReport GenerateDataset(const GenerateOptions& options,
       report.stopped_by_signal = true;
       break;
     }
-    const Clock::time_point render_start = Clock::now();
+    const WallClock::time_point render_start = WallClock::now();
     const SyntheticSequence::Frame frame = sequence.Render(k);
-    const Clock::time_point write_start = Clock::now();
+    const WallClock::time_point write_start = WallClock::now();
     writer.Write(frame.t_ns, frame.view.left.image, frame.view.right.image);
     for (std::size_t i = 0; i < 2; ++i) {
       writer.WriteTruth({frame.t_ns, kTagIds[i], frame.X_BT[i].translation()});
@@ -186,14 +186,14 @@ GenerateReport GenerateDataset(const GenerateOptions& options,
                              seen.visible_fraction, seen.corners_px});
       }
     }
-    const Clock::time_point write_end = Clock::now();
+    const WallClock::time_point write_end = WallClock::now();
     report.render_seconds += Seconds(write_start - render_start);
     report.write_seconds += Seconds(write_end - write_start);
     report.frames = k + 1;
     if (progress) progress(k + 1, sequence.size());
   }
   writer.Close();
-  report.seconds = Seconds(Clock::now() - start);
+  report.seconds = Seconds(WallClock::now() - start);
   report.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   return report;
 }

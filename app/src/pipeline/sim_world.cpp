@@ -7,7 +7,7 @@
 namespace pointguard::app {
 
 namespace {
-constexpr std::array<int, 2> kTagIds = {0, 1};  // right hand's, left hand's (as `generate`)
+constexpr std::array<int, 2> kSimTagIds = {0, 1};  // right hand's, left hand's (as `generate`)
 }
 
 SimWorld::SimWorld(const control::RobotModel& model, const SimSettings& settings, double rate_hz,
@@ -20,7 +20,7 @@ SimWorld::SimWorld(const control::RobotModel& model, const SimSettings& settings
   robot_sim::RenderSettings render;
   render.noise_sigma = settings.noise_sigma;
   targets_ = {render.tag_family, render.tag_size_m,
-              {{kTagIds[0], datasets::Hand::kRight}, {kTagIds[1], datasets::Hand::kLeft}}};
+              {{kSimTagIds[0], datasets::Hand::kRight}, {kSimTagIds[1], datasets::Hand::kLeft}}};
   renderer_ = std::make_unique<robot_sim::StereoRenderer>(
       rig_, render, robot_sim::MakeBackground(robot_sim::DefaultBackgroundPhoto(), settings.seed));
   scene_.targets.resize(2);
@@ -43,7 +43,7 @@ SimCapture SimWorld::Render(double t_s, const Eigen::VectorXd& q, std::uint64_t 
     o.p_BA = X_WB * o.p_BA;
     o.p_BB = X_WB * o.p_BB;
   }
-  for (std::size_t i = 0; i < 2; ++i) scene_.targets[i] = {kTagIds[i], capture.X_WT[i]};
+  for (std::size_t i = 0; i < 2; ++i) scene_.targets[i] = {kSimTagIds[i], capture.X_WT[i]};
   robot_sim::StereoView view = renderer_->Render(scene_, capture.X_WC0, noise_seed);
   for (std::size_t i = 0; i < 2; ++i) {
     const robot_sim::TargetView& l = view.left.targets[i];
