@@ -95,14 +95,14 @@ void ClosedLoop::Tick(std::int64_t tick, std::int64_t t_ns, std::int64_t start_n
       metrics_.error_sum_m[h] += r.error_m[h];
       ++metrics_.error_ticks[h];
       pointing_rad_[h] = control::PointingErrorRad(r.p_W_shoulder[h], r.p_W_hand[h], controller.target(control::kHands[h]));
-      metrics_.pointing_urad[h].Add(std::llround(*pointing_rad_[h] * 1e6));
+      metrics_.pointing_urad[h].Add(std::llround(*pointing_rad_[h] * ClosedLoopMetrics::kUradPerRad));
     }
     if (p_W_true_[h]) {
       metrics_.true_error_sum_m[h] += (r.p_W_hand[h] - *p_W_true_[h]).norm();
       ++metrics_.true_error_ticks[h];
       if (has_goal) {
         true_pointing_rad_[h] = control::PointingErrorRad(r.p_W_shoulder[h], r.p_W_hand[h], *p_W_true_[h]);
-        metrics_.true_pointing_urad[h].Add(std::llround(*true_pointing_rad_[h] * 1e6));
+        metrics_.true_pointing_urad[h].Add(std::llround(*true_pointing_rad_[h] * ClosedLoopMetrics::kUradPerRad));
       }
     }
   }

@@ -13,7 +13,6 @@ namespace {
 
 using control::kNumHands;
 
-
 nlohmann::json RunBlock(const RunSetup& s) {
   nlohmann::json run = {{"kind", "run"},
                         {"source", SourceKindName(s.options.source)},
@@ -45,7 +44,7 @@ nlohmann::json PointingJson(const std::array<BinnedQuantiles, kNumHands>& urad) 
   nlohmann::json json = nlohmann::json::object();
   for (std::size_t h = 0; h < kNumHands; ++h) {
     const auto deg = [&](double q) {
-      return urad[h].count() > 0 ? nlohmann::json(1e-6 * static_cast<double>(urad[h].Quantile(q)) * 180.0 / std::numbers::pi)
+      return urad[h].count() > 0 ? nlohmann::json(static_cast<double>(urad[h].Quantile(q)) / ClosedLoopMetrics::kUradPerRad * 180.0 / std::numbers::pi)
                                  : nlohmann::json(nullptr);
     };
     json[control::HandName(control::kHands[h])] = {{"median", deg(0.5)}, {"p95", deg(0.95)}, {"ticks", urad[h].count()}};

@@ -121,9 +121,10 @@ class SelectivelyDampedInverse {
       // Rayleigh quotient (never below the smallest eigenvalue) the shift: just under it, M -
       // shift I is still positive definite at nearly every call and the iteration converges in
       // about three steps instead of seven (at the shift near 0 of a cold start, eleven).
-      TaskVector x = found < num_warm_ ? TaskVector(warm_.col(found)) : TaskVector::LinSpaced(1.0, 2.0).normalized();
+      TaskVector x = TaskVector::LinSpaced(1.0, 2.0).normalized();
       bool factorised = false;
       if (found < num_warm_) {
+        x = warm_.col(found);
         const double rho_warm = x.dot(M.lazyProduct(x));
         llt_.compute(M - (kWarmShift * rho_warm) * Matrix::Identity());
         factorised = llt_.info() == Eigen::Success;

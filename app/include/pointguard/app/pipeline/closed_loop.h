@@ -50,6 +50,7 @@ struct ClosedLoopMetrics {
   std::array<BinnedQuantiles, control::kNumHands> pointing_urad{PointingStats(), PointingStats()};
   std::array<BinnedQuantiles, control::kNumHands> true_pointing_urad{PointingStats(), PointingStats()};
 
+  static constexpr double kUradPerRad = 1e6;  // the unit of the pointing histograms
   // 0.1 mrad (0.006 degree) bins over [0, pi].
   static BinnedQuantiles PointingStats() { return BinnedQuantiles(100, 3'141'593); }
 };
