@@ -145,6 +145,12 @@ Controller::Controller(const RobotModel& model, const ControllerConfig& config)
   q_ = JointVector::Zero(n_);
   task_.J = RowsJacobian<kTaskRows>::Zero(kTaskRows, n_);
   task_.W_t.segment<2>(6).setConstant(config_.gaze_task_weight);
+  qp_row_weight_.setOnes();
+  qp_joint_weight_ = JointVector::Ones(n_);
+  if (gaze_task_) {
+    qp_row_weight_.segment<2>(6).setConstant(config_.qp_gaze_weight);
+    for (const int j : model.RoleJoints(JointRole::kGaze)) qp_joint_weight_[j] = config_.qp_gaze_weight;
+  }
   hand_task_.J = RowsJacobian<kHandRows>::Zero(kHandRows, n_);
   J_point_.resize(3, n_);
   J_omega_.resize(3, n_);
@@ -464,7 +470,8 @@ void Controller::TaskQp(const TaskSpace<Rows>& task) {
   // target_inside_body, 27 with the scaled one) and reached fewer goals (83 % of 200 against 87 %).
   StepResult& r = result_;
   NullspaceGradient(/*closest_pair_only=*/false);
-  TaskQpObjective(task, mobility_, controlled_, xi_, config_.qp_damping, r.qdot, config_.qp_smoothing, H_qp_, c_qp_);
+  TaskQpObjective<Rows>(task, qp_row_weight_.template head<Rows>(), qp_joint_weight_, mobility_, controlled_, xi_,
+                        config_.qp_damping, r.qdot, config_.qp_smoothing, H_qp_, c_qp_);
   r.qp = qp_.Solve(H_qp_, c_qp_, lo_, hi_, G_damper_, h_, qdot_blend_);
   r.num_avoid_rows = 0;
   for (int i = 0; i < static_cast<int>(G_damper_.rows()); ++i) r.num_avoid_rows += qp_.row_multiplier(i) > 0.0 ? 1 : 0;

@@ -409,6 +409,29 @@ TEST(Controller, QpModeSlidesTheForearmAlongTheBodyToAContactGoal) {
   EXPECT_GT(min_d, config.d_b - 1e-3) << "the qp's dampers stop at d_b";
 }
 
+// qp_gaze_weight scales the gaze rows and the gaze joints' own damping and smoothing together:
+// with the torso held, the head turns exactly as it would with equal weights.
+TEST(Controller, QpGazeWeightLeavesTheHeadsOwnTrackingAsItWas) {
+  const RobotModel& model = Humanoid();
+  ControllerConfig config = ControllerConfig::FromModel(model);
+  config.mode = AvoidanceMode::kQp;
+  config.torso_translation_mobility = 0.0;
+  config.torso_rotation_mobility = 0.0;
+  auto head_path = [&](double gaze_weight) {
+    ControllerConfig c = config;
+    c.qp_gaze_weight = gaze_weight;
+    Controller controller(model, c);
+    controller.SetGazePoint(Vector3d(0.6, 0.4, 0.8));
+    const VectorXd q = RunFor(controller, model.rest_configuration(), 1.0);
+    return std::pair(q, controller.result().gaze_error_rad);
+  };
+  const auto [q_equal, error_equal] = head_path(1.0);
+  const auto [q_light, error_light] = head_path(0.002);
+  EXPECT_LT(error_light, 0.02);
+  EXPECT_NEAR(error_light, error_equal, 1e-6);  // rad; the solver's tolerance, not the weight
+  EXPECT_LT((q_light - q_equal).lpNorm<Eigen::Infinity>(), 1e-6);
+}
+
 TEST(Controller, RejectsNonFiniteTargetsAndClampsAbsurdOnes) {
   const RobotModel& model = Humanoid();
   Controller controller(model, ControllerConfig::FromModel(model));

@@ -140,6 +140,23 @@ TEST(ReachBenchmark, AForearmRestingOnTheChestIsALocalMinimum) {
   EXPECT_EQ(t.penetrations, 0);
 }
 
+// A free goal low in front (trial 97 of the free set of `reach --seed 11`): the camera cannot
+// tilt down far enough to see it, and with the gaze weighted like the hands the qp bent the
+// torso into four of its limits until the left arm, stretched, stopped 11 mm short. With the
+// default qp_gaze_weight the gaze gives way and both hands arrive.
+TEST(ReachBenchmark, InTheQpModeTheGazeDoesNotBendTheTorsoAwayFromTheHands) {
+  control::ControllerConfig config = ReachConfig();
+  config.mode = control::AvoidanceMode::kQp;
+  control::ControllerConfig equal = config;
+  equal.qp_gaze_weight = 0.2;  // the gaze rows' W_t of Eq. 5, as the qp mode used before
+  const ReachSetup setup(Humanoid(), config), setup_equal(Humanoid(), equal);
+  const ReachGoal goal = setup.SampleGoal(GoalSet::kFree, 108);
+  const ReachTrial t = setup.Run(goal), t_equal = setup_equal.Run(goal);
+  EXPECT_EQ(t.outcome, ReachOutcome::kReached) << ReachOutcomeName(t.outcome);
+  EXPECT_EQ(t_equal.outcome, ReachOutcome::kJointLimit) << ReachOutcomeName(t_equal.outcome);
+  EXPECT_TRUE(t_equal.limit_joint.starts_with("torso_")) << t_equal.limit_joint;
+}
+
 TEST(ReachBenchmark, ASlowReferenceStillMovingAtTheEndIsATimeout) {
   control::ControllerConfig config = ReachConfig();
   config.trajectory_speed = 0.01;  // m/s: 5.5 s cover 5.5 cm of a 20 cm move

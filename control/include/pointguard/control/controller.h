@@ -244,6 +244,8 @@ class Controller {
   DamperVector h_;
   DenseQp qp_;
   DenseQp::Matrix H_qp_;
+  TaskSpace<kTaskRows>::Vector qp_row_weight_;  // the qp objective's weights (task_qp.h)
+  JointVector qp_joint_weight_;
   JointVector c_qp_;
   std::vector<SegmentDistance> yellow_;  // sized at construction; num_yellow_ are valid
   int num_yellow_ = 0;

@@ -74,6 +74,7 @@ struct ControllerConfig {
   // inverse's) and the weight that ties each tick's velocity to the last one's.
   double qp_damping = 0.02;          // m/rad
   double qp_smoothing = 0.02;        // m^2, weight of |qdot - the last tick's qdot|^2 (rad/s)
+  double qp_gaze_weight = 0.002;     // m^2/rad^2, the gaze rows and the gaze joints against the hands
 
   // Safety filter (the project's addition; safety_filter.h).
   bool safety_filter = true;
@@ -137,6 +138,7 @@ struct ControllerConfig {
     v("avoidance_damping", c.avoidance_damping, FieldSpec{"m", FieldRule::kPositive});
     v("qp_damping", c.qp_damping, FieldSpec{"m", FieldRule::kPositive});
     v("qp_smoothing", c.qp_smoothing, FieldSpec{"m^2", FieldRule::kNonNegative});
+    v("qp_gaze_weight", c.qp_gaze_weight, FieldSpec{"m^2/rad^2", FieldRule::kPositive});
     v("damper_speed", c.damper_speed, FieldSpec{"m/s", FieldRule::kPositive});
     v("damper_stop", c.damper_stop, FieldSpec{"m", FieldRule::kBelowDb});
     v("joint_limit_rate", c.joint_limit_rate, FieldSpec{"", FieldRule::kFraction});
