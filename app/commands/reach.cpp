@@ -9,6 +9,7 @@
 #include <string>
 
 #include "pointguard/app/command.h"
+#include "pointguard/app/pipeline/run_config.h"
 #include "pointguard/app/reach_report.h"
 #include "pointguard/robot_sim/robot_model_file.h"
 
@@ -23,6 +24,7 @@ struct ReachCommandOptions {
   std::string model;
   std::string modes;  // comma-separated, or "all"
   std::string set;    // "", "free", "near-body"
+  std::string config_file;  // run-config YAML; only its controller section applies
   std::int64_t goals = 1000;
   std::uint64_t seed = 11;
   bool no_plots = false;
@@ -51,7 +53,10 @@ std::vector<control::AvoidanceMode> ParseModes(const std::string& text) {
 int RunReachCommand(const ReachCommandOptions& o) {
   const std::filesystem::path model_path = o.model.empty() ? robot_sim::DefaultRobotModelPath() : std::filesystem::path(o.model);
   const control::RobotModel model = robot_sim::LoadRobotModel(model_path);
-  const control::ControllerConfig config = control::ControllerConfig::FromModel(model);
+  app::RunConfig run_config;
+  run_config.controller = control::ControllerConfig::FromModel(model);
+  if (!o.config_file.empty()) app::ApplyRunConfigFile(o.config_file, run_config);
+  const control::ControllerConfig& config = run_config.controller;
   app::ReachOptions options;
   options.goals = o.goals;
   options.seed = o.seed;
@@ -94,8 +99,11 @@ const bool kReachRegistered = app::RegisterCommand(
       cmd.add_option("--seed", o->seed, "goal k of a set uses seed + k; rerun one with --goals 1 --set SET --seed <it>")
           ->capture_default_str();
       cmd.add_option("--mode", o->modes, "avoidance modes on the same goals: 'paper', 'multi-pair', 'qp', a comma list or 'all' "
-                                          "(default: the model's mode, multi-pair)");
+                                          "(default: the controller's mode: the model's, multi-pair, or --config's)");
       cmd.add_option("--set", o->set, "draw every goal from one set")->check(CLI::IsMember({"free", "near-body"}));
+      cmd.add_option("--config", o->config_file, "YAML whose controller section overrides the model's parameters "
+                                                 "(docs/run.md); --mode still picks the modes")
+          ->check(CLI::ExistingFile);
       cmd.add_flag("--no-plots", o->no_plots, "do not write final_error.png");
       return [o] { return RunReachCommand(*o); };
     });
