@@ -148,7 +148,7 @@ TEST(DdsRoundTrip, CommandKeepsEveryField) {
   CommandSample manual;
   manual.kind = CommandKind::kSetManualTarget;
   manual.p_BT = {0.45, -0.1, 0.95};
-  manual.avoidance_mode = AvoidanceMode::kAllYellowPairs;
+  manual.avoidance_mode = AvoidanceMode::kTaskQp;
   const auto received = RoundTrip(kCommandTopic, std::vector<CommandSample>{attach, manual});
   ASSERT_EQ(received.size(), 2u);
   EXPECT_EQ(received[0].stamp_ns, 99);
@@ -158,7 +158,7 @@ TEST(DdsRoundTrip, CommandKeepsEveryField) {
   EXPECT_EQ(received[0].object_length, 0.25);
   EXPECT_EQ(received[1].kind, CommandKind::kSetManualTarget);
   EXPECT_EQ(received[1].p_BT, manual.p_BT);
-  EXPECT_EQ(received[1].avoidance_mode, AvoidanceMode::kAllYellowPairs);
+  EXPECT_EQ(received[1].avoidance_mode, AvoidanceMode::kTaskQp);
 }
 
 TEST(DdsStatePublisher, EveryPushedSampleReachesItsTopicAndEachHandGetsItsPoint) {

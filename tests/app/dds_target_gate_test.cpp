@@ -132,6 +132,10 @@ TEST(TargetGate, RejectsBadCommands) {
 
   EXPECT_EQ(gate.Check(command(static_cast<CommandKind>(200)), kNow), Verdict::kUnknownKind);
   CommandSample mode = command(CommandKind::kSetAvoidanceMode);
+  for (const AvoidanceMode known : {AvoidanceMode::kClosestPair, AvoidanceMode::kAllYellowPairs, AvoidanceMode::kTaskQp}) {
+    mode.avoidance_mode = known;
+    EXPECT_EQ(gate.Check(mode, kNow), Verdict::kAccepted) << static_cast<int>(known);
+  }
   mode.avoidance_mode = static_cast<AvoidanceMode>(9);
   EXPECT_EQ(gate.Check(mode, kNow), Verdict::kUnknownKind);
   CommandSample huge = attach;

@@ -55,6 +55,16 @@ control::Capsule HeldCapsule(const control::RobotModel& model, const control::Co
   return {tip.p_LP, tip.p_LP + length * direction, radius};
 }
 
+// The controller's mode a Command names (the gate has let only known ones through).
+control::AvoidanceMode ControllerMode(AvoidanceMode mode) {
+  switch (mode) {
+    case AvoidanceMode::kClosestPair: return control::AvoidanceMode::kPaper;
+    case AvoidanceMode::kAllYellowPairs: return control::AvoidanceMode::kMultiPair;
+    case AvoidanceMode::kTaskQp: return control::AvoidanceMode::kQp;
+  }
+  return control::AvoidanceMode::kPaper;
+}
+
 // What the control thread tells the main thread (which logs it).
 struct NodeEvent {
   enum class Kind : std::uint8_t { kStarted, kLost, kResumed };
@@ -138,8 +148,7 @@ class NodeInputs {
         break;
       case CommandKind::kDetachObject: controller.DetachObject(); break;
       case CommandKind::kSetAvoidanceMode:
-        controller.SetMode(c.avoidance_mode == AvoidanceMode::kAllYellowPairs ? control::AvoidanceMode::kMultiPair
-                                                                               : control::AvoidanceMode::kPaper);
+        controller.SetMode(ControllerMode(c.avoidance_mode));
         break;
       case CommandKind::kSetManualTarget:
         hand.has_manual = true;

@@ -111,7 +111,7 @@ Verdict TargetGate::Check(const CommandSample& command, std::int64_t now_ns) con
       break;
     case CommandKind::kSetAvoidanceMode:
       if (command.avoidance_mode != AvoidanceMode::kClosestPair &&
-          command.avoidance_mode != AvoidanceMode::kAllYellowPairs) {
+          command.avoidance_mode != AvoidanceMode::kAllYellowPairs && command.avoidance_mode != AvoidanceMode::kTaskQp) {
         return Verdict::kUnknownKind;
       }
       break;

@@ -10,6 +10,7 @@ uint8 HAND_RIGHT=0
 uint8 HAND_LEFT=1
 uint8 MODE_CLOSEST_PAIR=0
 uint8 MODE_ALL_YELLOW_PAIRS=1
+uint8 MODE_TASK_QP=2
 std_msgs/Header header
 uint8 kind
 uint8 hand

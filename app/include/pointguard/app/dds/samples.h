@@ -97,7 +97,8 @@ enum class CommandKind : std::uint8_t {
   kSetManualTarget = 5,
   kClearManualTarget = 6,
 };
-enum class AvoidanceMode : std::uint8_t { kClosestPair = 0, kAllYellowPairs = 1 };
+// Command_Constants::MODE_*: paper, multi-pair and qp (controller_config.h).
+enum class AvoidanceMode : std::uint8_t { kClosestPair = 0, kAllYellowPairs = 1, kTaskQp = 2 };
 
 // pointguard_msgs/Command: an operator's request. Fields a kind does not use are ignored.
 struct CommandSample {
