@@ -33,7 +33,7 @@ struct ReachCommandOptions {
 std::vector<control::AvoidanceMode> ParseModes(const std::string& text) {
   std::vector<control::AvoidanceMode> modes;
   if (text.empty()) return modes;
-  if (text == "all") return {control::AvoidanceMode::kMultiPair, control::AvoidanceMode::kPaper, control::AvoidanceMode::kQp};  // the default first
+  if (text == "all") return {control::AvoidanceMode::kQp, control::AvoidanceMode::kMultiPair, control::AvoidanceMode::kPaper};  // the default first
   std::stringstream list(text);
   std::string item;
   while (std::getline(list, item, ',')) {
@@ -99,7 +99,7 @@ const bool kReachRegistered = app::RegisterCommand(
       cmd.add_option("--seed", o->seed, "goal k of a set uses seed + k; rerun one with --goals 1 --set SET --seed <it>")
           ->capture_default_str();
       cmd.add_option("--mode", o->modes, "avoidance modes on the same goals: 'paper', 'multi-pair', 'qp', a comma list or 'all' "
-                                          "(default: the controller's mode: the model's, multi-pair, or --config's)");
+                                          "(default: the controller's mode, qp, or --config's)");
       cmd.add_option("--set", o->set, "draw every goal from one set")->check(CLI::IsMember({"free", "near-body"}));
       cmd.add_option("--config", o->config_file, "YAML whose controller section overrides the model's parameters "
                                                  "(docs/run.md); --mode still picks the modes")

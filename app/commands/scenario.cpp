@@ -91,7 +91,7 @@ const bool kScenarioRegistered = pointguard::app::RegisterCommand(
       cmd.add_flag("--list", o->list, "list the built-in scenarios and exit");
       cmd.add_option("--out", o->out, "output directory for log.csv and summary.json")->capture_default_str();
       cmd.add_option("--model", o->model, "robot model YAML (default: robot_sim/models/humanoid.yaml)");
-      cmd.add_option("--mode", o->mode, "collision avoidance: 'multi-pair' (default), 'paper' (closest pair only) or 'qp' (no blend: tasks under the dampers)");
+      cmd.add_option("--mode", o->mode, "collision avoidance: 'qp' (default; no blend: the tasks under the dampers), 'multi-pair' (every yellow pair) or 'paper' (closest pair only)");
       cmd.add_option("--gaze-capsules", o->gaze_capsules, "force the occlusion-avoidance gaze capsules on or off")
           ->check(CLI::IsMember({"on", "off"}));
       cmd.add_option("--random", o->random, "run a random campaign of N trials instead of a named scenario")

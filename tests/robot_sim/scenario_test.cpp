@@ -108,6 +108,7 @@ TEST(Scenario, TargetInsideBodyStopsAtTheClosestPointOutside) {
 // short of P* (18.6 mm when measured).
 TEST(Scenario, TargetInsideBodyWithThePapersForceAloneStopsShort) {
   control::ControllerConfig config = DefaultConfig();
+  config.mode = control::AvoidanceMode::kMultiPair;  // the paper's virtual force acts in the blend modes
   config.contact_goals = false;
   ScenarioRun run(Humanoid(), MakeScenario("target_inside_body", Humanoid()), config);
   run.RunToEnd();
@@ -169,12 +170,14 @@ TEST(Scenario, QpModeEndsTrajectoryThroughBodyAtItsGoal) {
   EXPECT_LT(run.result().error_m[0], 0.01);
 }
 
-// Multi-pair (the default) does not meet it everywhere (9 of 29 under 1 cm when measured,
+// Multi-pair does not meet it everywhere (9 of 29 under 1 cm when measured,
 // median gap 15.5 mm; 1 of 29 without contact goals, median 51 mm): from the hanging arm the
 // blend meets local minima, most with the forearm against the chest or the target left of the
 // body's centre.
 TEST(Scenario, DISABLED_TargetInsideBodyStopsAtTheClosestPointOutsideAcrossTheTorso) {
-  const TorsoGrid grid = RunTorsoGrid(DefaultConfig());
+  control::ControllerConfig config = DefaultConfig();
+  config.mode = control::AvoidanceMode::kMultiPair;
+  const TorsoGrid grid = RunTorsoGrid(config);
   EXPECT_EQ(grid.reached, grid.targets);
   EXPECT_GT(grid.targets, 10);
 }
@@ -196,9 +199,12 @@ TEST(Scenario, ArmsCrossingSettlesWithTheForearmsAboutDbApart) {
   EXPECT_LE(d, c.d_a) << "the forearms should end close, held apart by collision avoidance";
 }
 
+// Paper experiment 3 as the paper's blend runs it (the closest pair, its virtual force F); the
+// qp mode's run of it is QpModeEndsTrajectoryThroughBodyAtItsGoal.
 TEST(Scenario, TrajectoryThroughBodyGoesAroundAndReachesTheTarget) {
   const ScenarioSpec spec = MakeScenario("trajectory_through_body", Humanoid());
-  const control::ControllerConfig c = DefaultConfig();
+  control::ControllerConfig c = DefaultConfig();
+  c.mode = control::AvoidanceMode::kMultiPair;
   ScenarioRun run(Humanoid(), spec, c);
   const double t_command = spec.events.back().t;
   double reached_at = -1.0;

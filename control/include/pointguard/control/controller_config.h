@@ -47,7 +47,7 @@ struct ControllerConfig {
   double d_a = 0.04;  // m
   double d_b = 0.01;  // m
   double k = 10.0;    // 1/s
-  AvoidanceMode mode = AvoidanceMode::kMultiPair;
+  AvoidanceMode mode = AvoidanceMode::kQp;  // reaches the most goals (docs/reaching.md)
 
   // Whole-body motion (Eq. 8-13).
   double task_gain = 8.0;            // 1/s, hand position feedback on the reference
