@@ -2,6 +2,7 @@
 // benchmark on goal pairs the model can reach by construction (robot_sim/reach_benchmark.h).
 #include <algorithm>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -67,13 +68,15 @@ int RunReachCommand(const ReachCommandOptions& o) {
   const nlohmann::json s = app::RunReachBenchmark(model, config, options, o.out);
 
   std::cout << "reach: " << s["goals"] << " goal pairs on " << model.name() << " (seed " << o.seed << ")\n";
+  const auto mm = [](const nlohmann::json& metres) { return 1e3 * metres.get<double>(); };
   for (const auto& [mode, m] : s["modes"].items()) {
-    std::cout << "  " << mode << ": success " << 100.0 * m["success_rate"].get<double>() << " % (free "
-              << m["free"]["reached"] << "/" << m["free"]["goals"] << ", near-body " << m["near_body"]["reached"] << "/"
-              << m["near_body"]["goals"] << "), time to reach median " << m["time_to_reach_s"]["median"]
-              << " s, final error median " << m["final_error_m"]["median"] << " m, p95 " << m["final_error_m"]["p95"]
-              << " m; penetrations " << m["penetrations"] << ", nan " << m["nan_count"] << ", joint-limit violations "
-              << m["joint_limit_violations"] << ", min distance " << m["min_distance_m"] << " m\n";
+    std::cout << std::fixed << std::setprecision(1) << "  " << mode << ": success " << 100.0 * m["success_rate"].get<double>()
+              << " % (free " << m["free"]["reached"] << "/" << m["free"]["goals"] << ", near-body " << m["near_body"]["reached"]
+              << "/" << m["near_body"]["goals"] << "), time to reach median " << std::setprecision(2)
+              << m["time_to_reach_s"]["median"].get<double>() << " s, final error median " << mm(m["final_error_m"]["median"])
+              << " mm, p95 " << mm(m["final_error_m"]["p95"]) << " mm; penetrations " << m["penetrations"] << ", nan "
+              << m["nan_count"] << ", joint-limit violations " << m["joint_limit_violations"] << ", min distance "
+              << mm(m["min_distance_m"]) << " mm\n";
   }
   std::cout << "  " << o.out << "/summary.json, " << o.out << "/trials.csv"
             << (o.no_plots ? "" : ", " + o.out + "/final_error.png") << "\n";
