@@ -73,7 +73,9 @@ Controller::Controller(const RobotModel& model, const ControllerConfig& config)
       contacts_(world_, {}, {}),
       virtual_(),
       trajectory_{TargetTrajectory(config.trajectory_speed, config.trajectory_acceleration),
-                  TargetTrajectory(config.trajectory_speed, config.trajectory_acceleration)} {
+                  TargetTrajectory(config.trajectory_speed, config.trajectory_acceleration)},
+      posture_search_(model, GoalPostureOptions{.clearance_m = config.d_b, .path_clearance_m = config.d_a}),
+      path_kinematics_(model) {
   config_.Validate();
   if (n_ > kMaxJoints) {
     throw ModelError("model '" + model.name() + "': " + std::to_string(n_) + " joints; the controller takes at most " +
@@ -156,6 +158,7 @@ Controller::Controller(const RobotModel& model, const ControllerConfig& config)
   J_omega_.resize(3, n_);
   J_y_.resize(1, n_);
   xi_ = xi_t_ = qdot_wbm_ = qdot_ca_ = qdot_blend_ = lo_ = hi_ = JointVector::Zero(n_);
+  path_start_ = path_goal_ = q_path_ = JointVector::Zero(n_);
 }
 
 TargetStatus Controller::SetTarget(Hand hand, const Vector3d& p_WT) {
@@ -183,6 +186,7 @@ void Controller::Reset() {
     has_goal_[Index(hand)] = false;
     goal_pending_[Index(hand)] = false;
   }
+  on_path_ = {};
 }
 
 const StepResult& Controller::Step(const Eigen::Ref<const Eigen::VectorXd>& q) {
@@ -227,8 +231,10 @@ const StepResult& Controller::Step(const Eigen::Ref<const Eigen::VectorXd>& q) {
 }
 
 void Controller::UpdateTargets() {
-  // A pending goal starts its line from where the hand is now.
+  // A pending goal starts its line from where the hand is now, or, far from the hand, a path
+  // through a goal posture (goal_posture.h).
   StepResult& r = result_;
+  std::array<bool, kNumHands> new_goal{};
   for (const Hand hand : kHands) {
     const size_t h = Index(hand);
     const Vector3d p_hand = kinematics_.PointInWorld(model_.points()[static_cast<size_t>(tip_point_[h])]);
@@ -247,15 +253,70 @@ void Controller::UpdateTargets() {
       pointing_[h] = config_.pointing && arm.shoulder_link != kWorld &&
                      PointingGoal(r.p_W_shoulder[h], target_[h], config_.pointing_reach * arm.length_m, goal_[h]);
       if (pointing_[h]) ClearPointingGoalOfGazeCapsules(h);
-      trajectory_[h].Start(p_hand, goal_[h]);
       goal_pending_[h] = false;
+      new_goal[h] = true;
     }
+  }
+  PlanPosturePath(new_goal);
+  if (on_path_[0] || on_path_[1]) FollowPosturePath();
+  for (const Hand hand : kHands) {
+    const size_t h = Index(hand);
+    const Vector3d& p_hand = r.p_W_hand[h];
+    if (new_goal[h] && !on_path_[h]) trajectory_[h].Start(p_hand, goal_[h]);
     trajectory_[h].Advance(config_.dt);
     r.p_W_reference[h] = trajectory_[h].position();
     r.p_W_target[h] = goal_[h];
     r.pointing[h] = pointing_[h];
+    r.posture_path[h] = on_path_[h];
     r.error_m[h] = (p_hand - goal_[h]).norm();
     target_error_m_[h] = pointing_[h] ? (p_hand - target_[h]).norm() : r.error_m[h];
+  }
+}
+
+void Controller::PlanPosturePath(const std::array<bool, kNumHands>& new_goal) {
+  if (!config_.goal_posture_search || (!new_goal[0] && !new_goal[1])) return;
+  // A goal far from its hand, other than a pointing goal, is searched; a hand already on a path
+  // is searched again from here, so that the new path keeps leading it.
+  std::array<bool, kNumHands> search{};
+  for (size_t h = 0; h < kNumHands; ++h) {
+    const bool far = (goal_[h] - result_.p_W_hand[h]).norm() > config_.posture_search_distance;
+    search[h] = new_goal[h] ? far && !pointing_[h] : on_path_[h];
+  }
+  on_path_ = {};
+  if (!search[0] && !search[1]) return;
+  if (!posture_search_.Search(q_, goal_, search, path_goal_)) return;
+  path_start_ = q_;
+  double longest = 0.0;  // rad or m, the largest joint move
+  for (Eigen::Index j = 0; j < n_; ++j) longest = std::max(longest, std::abs(path_goal_[j] - path_start_[j]));
+  path_duration_s_ = std::max(kMinPathDurationS, longest / config_.posture_path_speed);
+  path_time_s_ = 0.0;
+  path_lag_m_ = {};
+  on_path_ = search;
+}
+
+void Controller::FollowPosturePath() {
+  // The reference of a hand on the path is its tip at the posture s of the way along the
+  // straight joint path (only the arm joints move along it; the rest is today's q). Each tick
+  // restarts the hand's line there, as 10 Hz goals do; at the end the line goes to the goal.
+  // The path waits for a hand that lags (held by a damper, or slower than the path): a path
+  // that ran ahead would hand it a straight line through whatever held it.
+  const double lag = std::max(path_lag_m_[0], path_lag_m_[1]);
+  path_time_s_ += config_.dt * std::clamp(1.0 - lag / kPathLagM, kMinPathRate, 1.0);
+  const double s = std::min(1.0, path_time_s_ / path_duration_s_);
+  q_path_ = q_;
+  for (const Hand hand : kHands) {
+    if (!on_path_[Index(hand)]) continue;
+    for (const int j : posture_search_.arm_joints(hand)) q_path_[j] = path_start_[j] + s * (path_goal_[j] - path_start_[j]);
+  }
+  ForwardKinematics(model_, q_path_, path_kinematics_);
+  for (const Hand hand : kHands) {
+    const size_t h = Index(hand);
+    if (!on_path_[h]) continue;
+    const Vector3d p_ref =
+        s < 1.0 ? path_kinematics_.PointInWorld(model_.points()[static_cast<size_t>(tip_point_[h])]) : goal_[h];
+    trajectory_[h].Start(result_.p_W_hand[h], p_ref);
+    path_lag_m_[h] = (result_.p_W_hand[h] - p_ref).norm();
+    if (s >= 1.0) on_path_[h] = false;
   }
 }
 

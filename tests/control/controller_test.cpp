@@ -589,8 +589,9 @@ TEST(ControllerAllocation, StepAndRunTimeSettersAllocateNothing) {
     controller.AttachObject(Hand::kRight, object);
     controller.SetTarget(Hand::kRight, Vector3d(0.25, 0.10, 0.80));  // across the body
     controller.SetTarget(Hand::kLeft, Vector3d(0.25, -0.10, 0.85));  // the arms must cross
-    int near_ticks = 0, contact_ticks = 0;
-    for (int i = 0; i < 600; ++i) {
+    int near_ticks = 0, contact_ticks = 0, path_ticks = 0;
+    for (int i = 0; i < 900; ++i) {
+      if (i == 600) controller.SetTarget(Hand::kRight, Vector3d(0.3, -0.3, 1.2));  // far: a goal-posture path
       if (i == 300) {
         controller.SetTarget(Hand::kRight, Vector3d(0.02, -0.03, 0.72));  // inside the body
         controller.SetTarget(Hand::kLeft, Vector3d(1.5, 0.4, 1.3));      // out of reach: pointed at
@@ -602,12 +603,14 @@ TEST(ControllerAllocation, StepAndRunTimeSettersAllocateNothing) {
       const StepResult& r = controller.Step(q);
       near_ticks += r.yellow_pairs.empty() ? 0 : 1;
       contact_ticks += r.contact[0] ? 1 : 0;
+      path_ticks += r.posture_path[0] || r.posture_path[1] ? 1 : 0;
       q_next.noalias() = q + 0.005 * r.qdot;
       q.swap(q_next);
     }
     EXPECT_EQ(counter.Stop(), 0) << "Step() allocated in mode " << AvoidanceModeName(mode);
     EXPECT_GT(near_ticks, 0) << "the run must exercise collision avoidance, not only the green zone";
     EXPECT_GT(contact_ticks, 0) << "the goal inside the body must exercise the contact goal";
+    EXPECT_GT(path_ticks, 0) << "the far goals must exercise the goal-posture search and its path";
   }
 }
 

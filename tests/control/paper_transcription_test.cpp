@@ -181,6 +181,7 @@ TEST(PaperTranscription, PaperModeStepEqualsTheEquationsWrittenOut) {
   config.mode = AvoidanceMode::kPaper;
   config.safety_filter = false;
   config.contact_goals = false;
+  config.goal_posture_search = false;  // a reference above the equations, as contact goals are
 
   std::mt19937_64 rng(17);
   std::array<int, 3> compared{};  // postures per zone: green, yellow, orange

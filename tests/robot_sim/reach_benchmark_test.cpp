@@ -128,12 +128,12 @@ TEST(ReachBenchmark, AGoalBeyondTheArmEndsAtAJointLimit) {
   EXPECT_GT(t.final_error_m[0], 0.3);
 }
 
-// A sampled free goal (trial 183 of `reach --seed 11`) that the controller does not reach: the
-// right forearm comes to rest on the chest at d_b, the hand 27 mm short. When the controller
+// A sampled free goal (trial 355 of `reach --seed 11`) that the controller does not reach: the
+// left forearm comes to rest on the chest at d_b, the hand 19 mm short. When the controller
 // learns to escape it, take another local minimum from trials.csv.
 TEST(ReachBenchmark, AForearmRestingOnTheChestIsALocalMinimum) {
   const ReachSetup setup(Humanoid(), ReachConfig());
-  const ReachTrial t = setup.Run(setup.SampleGoal(GoalSet::kFree, 194));
+  const ReachTrial t = setup.Run(setup.SampleGoal(GoalSet::kFree, 366));
   EXPECT_EQ(t.outcome, ReachOutcome::kLocalMinimum) << ReachOutcomeName(t.outcome) << " " << t.limit_joint;
   EXPECT_GT(t.max_final_error_m(), 0.01);
   EXPECT_LT(t.closest_distance_m, ReachConfig().d_a) << t.closest_a << " / " << t.closest_b;

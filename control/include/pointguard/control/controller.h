@@ -37,6 +37,7 @@
 #include "pointguard/control/collision_world.h"
 #include "pointguard/control/contact_goals.h"
 #include "pointguard/control/dense_qp.h"
+#include "pointguard/control/goal_posture.h"
 #include "pointguard/control/controller_config.h"
 #include "pointguard/control/hand.h"
 #include "pointguard/control/kinematics.h"
@@ -93,6 +94,8 @@ struct StepResult {
   std::array<Eigen::Vector3d, kNumHands> p_W_shoulder;   // m
   std::array<bool, kNumHands> pointing{};
   std::array<bool, kNumHands> gaze_capsule_on{};
+  // The hand follows the joint path to a goal posture (goal_posture.h), not the straight line.
+  std::array<bool, kNumHands> posture_path{};
   // A contact goal is active: the hand's surface point p_W_hand_surface reaches for
   // p_W_contact, the goal itself or, for a goal inside the torso, the closest point with d_b of
   // clearance (the hand tip's error_m then stays what it is). Both are zero while it is not.
@@ -162,6 +165,8 @@ class Controller {
   static size_t Index(Hand hand) { return HandIndex(hand); }
 
   void UpdateTargets();
+  void PlanPosturePath(const std::array<bool, kNumHands>& new_goal);
+  void FollowPosturePath();
   void UpdateGazeCapsules();
   bool GazeOrigin(Eigen::Vector3d& p_WC) const;
   void ClearPointingGoalOfGazeCapsules(size_t h);
@@ -215,6 +220,18 @@ class Controller {
   std::array<Eigen::Vector3d, kNumHands> p_B_hold_;  // m, where a hand without a goal stays, in B
   Eigen::Vector3d gaze_point_ = Eigen::Vector3d::Zero();
   bool has_gaze_point_ = false;
+
+  // Goal postures (goal_posture.h): the straight joint path a far goal's hand follows.
+  static constexpr double kMinPathDurationS = 0.5;
+  static constexpr double kPathLagM = 0.15;    // m, a hand this far behind its path point stops it...
+  static constexpr double kMinPathRate = 0.25;  // ...down to this fraction of its pace
+  std::array<double, kNumHands> path_lag_m_{};
+  GoalPostureSearch posture_search_;
+  KinematicsWorkspace path_kinematics_;
+  JointVector path_start_, path_goal_, q_path_;
+  double path_time_s_ = 0.0;
+  double path_duration_s_ = 0.0;
+  std::array<bool, kNumHands> on_path_{};
 
   // Per-joint constants.
   JointVector controlled_;      // 1 for joints the controller moves, 0 for the base

@@ -96,6 +96,13 @@ struct ControllerConfig {
   bool pointing = false;
   double pointing_reach = 0.9;       // fraction of the arm's length (elbow still bent)
 
+  // Goal postures (goal_posture.h): a goal farther than posture_search_distance from its hand
+  // (not a pointing goal) is reached along the straight joint path to a searched posture, whose
+  // largest joint moves at posture_path_speed; without a clear one, along the straight line.
+  bool goal_posture_search = true;
+  double posture_search_distance = 0.15;  // m
+  double posture_path_speed = 1.0;        // rad/s (m/s for a prismatic arm joint)
+
   // The model's hand tips and camera as FromModel found them, for callers that look the points
   // up; the controller itself reads the model's end-effectors and camera.
   std::string right_tip = "r_hand_tip";
@@ -147,9 +154,12 @@ struct ControllerConfig {
     v("grasp_radius", c.grasp_radius, FieldSpec{"m", FieldRule::kNonNegative});
     v("max_target_range", c.max_target_range, FieldSpec{"m", FieldRule::kPositive});
     v("pointing_reach", c.pointing_reach, FieldSpec{"", FieldRule::kFraction});
+    v("posture_search_distance", c.posture_search_distance, FieldSpec{"m", FieldRule::kNonNegative});
+    v("posture_path_speed", c.posture_path_speed, FieldSpec{"rad/s", FieldRule::kPositive});
     v("safety_filter", c.safety_filter, FieldSpec{""});
     v("contact_goals", c.contact_goals, FieldSpec{""});
     v("pointing", c.pointing, FieldSpec{""});
+    v("goal_posture_search", c.goal_posture_search, FieldSpec{""});
     v("mode", c.mode, FieldSpec{""});
   }
 };
