@@ -9,22 +9,21 @@
 #include <fstream>
 #include <limits>
 
-#include <unistd.h>
-
 #include <opencv2/imgcodecs.hpp>
 
 #include "pointguard/calibration/sensor_yaml.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::datasets {
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using testing::ScratchDir;
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("pg_datasets_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+// An empty directory `name` in the test's scratch directory (removed when the test passes).
+fs::path FreshDir(const ScratchDir& scratch, const std::string& name) {
+  const fs::path dir = scratch / name;
   fs::create_directories(dir);
   return dir;
 }
@@ -57,8 +56,8 @@ cv::Mat Pattern(cv::Size size, int seed) {
 }
 
 // Writes a 3-frame dataset with ground truth and returns its directory.
-fs::path WriteSmallDataset(const std::string& name) {
-  const fs::path dir = FreshDir(name);
+fs::path WriteSmallDataset(const ScratchDir& scratch, const std::string& name) {
+  const fs::path dir = FreshDir(scratch, name);
   const calibration::StereoRig rig = SmallRig();
   EurocWriter writer(dir, rig, TwoTargets());
   for (int i = 0; i < 3; ++i) {
@@ -103,7 +102,8 @@ void ExpectOpenError(const fs::path& dir, const std::vector<std::string>& parts)
 }
 
 TEST(EurocDataset, RoundTripKeepsImagesTimestampsAndGroundTruth) {
-  const fs::path dir = WriteSmallDataset("roundtrip");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "roundtrip");
   EurocReader reader(dir);
   ASSERT_EQ(reader.size(), 3u);
   ASSERT_TRUE(reader.targets().has_value());
@@ -144,7 +144,8 @@ TEST(EurocDataset, RoundTripKeepsImagesTimestampsAndGroundTruth) {
 }
 
 TEST(EurocDataset, OpensTheMav0FolderItselfToo) {
-  const fs::path dir = WriteSmallDataset("mav0");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "mav0");
   EXPECT_EQ(EurocReader(dir / "mav0").size(), 3u);
 }
 
@@ -152,8 +153,8 @@ TEST(EurocDataset, OpensTheMav0FolderItselfToo) {
 // CRLF-free csv with the real header, 19-digit nanosecond names, no targets0.
 const fs::path kEurocMh01 = fs::path(POINTGUARD_SOURCE_DIR) / "tests/data/euroc_mh01";
 
-fs::path WriteEurocFixture(const std::string& name) {
-  const fs::path dir = FreshDir(name);
+fs::path WriteEurocFixture(const ScratchDir& scratch, const std::string& name) {
+  const fs::path dir = FreshDir(scratch, name);
   const std::vector<std::int64_t> stamps = {1403636579763555584, 1403636579813555456,
                                             1403636579863555584};
   int seed = 0;
@@ -172,7 +173,8 @@ fs::path WriteEurocFixture(const std::string& name) {
 }
 
 TEST(EurocDataset, ReadsARealEurocCameraPairWithoutTargets) {
-  const fs::path dir = WriteEurocFixture("euroc");
+  const ScratchDir scratch;
+  const fs::path dir = WriteEurocFixture(scratch, "euroc");
   EurocReader reader(dir);
   EXPECT_EQ(reader.size(), 3u);
   EXPECT_FALSE(reader.targets().has_value());
@@ -189,7 +191,8 @@ TEST(EurocDataset, ReadsARealEurocCameraPairWithoutTargets) {
 }
 
 TEST(EurocDataset, CrlfLinesAreAccepted) {
-  const fs::path dir = WriteEurocFixture("crlf");
+  const ScratchDir scratch;
+  const fs::path dir = WriteEurocFixture(scratch, "crlf");
   const fs::path csv = dir / "mav0" / "cam1" / "data.csv";
   std::string text = ReadText(csv), crlf;
   for (const char c : text) crlf += (c == '\n') ? std::string("\r\n") : std::string(1, c);
@@ -198,13 +201,15 @@ TEST(EurocDataset, CrlfLinesAreAccepted) {
 }
 
 TEST(EurocDataset, MissingImageNamesTheCsvLine) {
-  const fs::path dir = WriteSmallDataset("missing_image");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "missing_image");
   fs::remove(dir / "mav0" / "cam0" / "data" / "1100000000.png");
   ExpectOpenError(dir, {"cam0/data.csv:3", "1100000000.png", "does not exist"});
 }
 
 TEST(EurocDataset, UnreadableImageNamesTheFileAndLine) {
-  const fs::path dir = WriteSmallDataset("unreadable_image");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "unreadable_image");
   WriteText(dir / "mav0" / "cam1" / "data" / "1200000000.png", "not a png");
   EurocReader reader(dir);
   StereoFrame frame;
@@ -221,7 +226,8 @@ TEST(EurocDataset, UnreadableImageNamesTheFileAndLine) {
 }
 
 TEST(EurocDataset, Cam1TimestampMissingFromCam0IsAnError) {
-  const fs::path dir = WriteSmallDataset("cam1_extra");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "cam1_extra");
   const fs::path data = dir / "mav0" / "cam1" / "data";
   fs::copy_file(data / "1200000000.png", data / "1300000000.png");
   std::ofstream(dir / "mav0" / "cam1" / "data.csv", std::ios::app) << "1300000000,1300000000.png\n";
@@ -229,13 +235,15 @@ TEST(EurocDataset, Cam1TimestampMissingFromCam0IsAnError) {
 }
 
 TEST(EurocDataset, Cam0TimestampMissingFromCam1IsAnError) {
-  const fs::path dir = WriteSmallDataset("cam0_extra");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "cam0_extra");
   ReplaceInFile(dir / "mav0" / "cam1" / "data.csv", "1100000000,1100000000.png\n", "");
   ExpectOpenError(dir, {"cam0/data.csv:3", "1100000000", "missing from", "cam1/data.csv"});
 }
 
 TEST(EurocDataset, NonMonotonicTimestampsAreAnError) {
-  const fs::path dir = WriteSmallDataset("non_monotonic");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "non_monotonic");
   // Swap the order of lines 3 and 4 of cam0/data.csv.
   ReplaceInFile(dir / "mav0" / "cam0" / "data.csv",
                 "1100000000,1100000000.png\n1200000000,1200000000.png\n",
@@ -244,13 +252,15 @@ TEST(EurocDataset, NonMonotonicTimestampsAreAnError) {
 }
 
 TEST(EurocDataset, MalformedCsvLineNamesFileAndLine) {
-  const fs::path dir = WriteSmallDataset("bad_csv");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "bad_csv");
   ReplaceInFile(dir / "mav0" / "cam0" / "data.csv", "1100000000,", "11x0000000,");
   ExpectOpenError(dir, {"cam0/data.csv:3", "'11x0000000' is not an integer"});
 }
 
 TEST(EurocDataset, SensorYamlMissingFieldIsAnError) {
-  const fs::path dir = WriteSmallDataset("yaml_missing");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "yaml_missing");
   const fs::path yaml = dir / "mav0" / "cam1" / "sensor.yaml";
   std::string text = ReadText(yaml);
   const std::size_t at = text.find("intrinsics");
@@ -261,13 +271,15 @@ TEST(EurocDataset, SensorYamlMissingFieldIsAnError) {
 }
 
 TEST(EurocDataset, SensorYamlWrongMatrixSizeIsAnError) {
-  const fs::path dir = WriteSmallDataset("yaml_matrix");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "yaml_matrix");
   ReplaceInFile(dir / "mav0" / "cam0" / "sensor.yaml", "rows: 4", "rows: 3");
   ExpectOpenError(dir, {"cam0/sensor.yaml", "T_BS"});
 }
 
 TEST(EurocDataset, SensorYamlNonFiniteValueIsAnError) {
-  const fs::path dir = WriteSmallDataset("yaml_nan");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "yaml_nan");
   const fs::path yaml = dir / "mav0" / "cam0" / "sensor.yaml";
   const std::string text = ReadText(yaml);
   const std::size_t at = text.find("intrinsics: [");
@@ -278,7 +290,8 @@ TEST(EurocDataset, SensorYamlNonFiniteValueIsAnError) {
 }
 
 TEST(EurocDataset, ImageSizeDifferentFromSensorYamlIsAnError) {
-  const fs::path dir = WriteSmallDataset("image_size");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "image_size");
   cv::imwrite((dir / "mav0" / "cam0" / "data" / "1000000000.png").string(), Pattern({32, 48}, 0));
   EurocReader reader(dir);
   StereoFrame frame;
@@ -294,7 +307,8 @@ TEST(EurocDataset, ImageSizeDifferentFromSensorYamlIsAnError) {
 }
 
 TEST(EurocDataset, TargetsYamlErrorsNameTheField) {
-  const fs::path dir = WriteSmallDataset("targets_yaml");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "targets_yaml");
   const fs::path yaml = dir / "mav0" / "targets0" / "sensor.yaml";
   ReplaceInFile(yaml, "hand: left", "hand: middle");
   ExpectOpenError(dir, {"targets0/sensor.yaml", "targets[1].hand", "'middle'"});
@@ -310,7 +324,8 @@ TEST(EurocDataset, TargetsYamlErrorsNameTheField) {
 
 // Two targets for one hand were accepted, and a run followed the wrong tag.
 TEST(EurocDataset, TargetsYamlAllowsOneTargetPerHand) {
-  const fs::path dir = WriteSmallDataset("targets_hands");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "targets_hands");
   const fs::path yaml = dir / "mav0" / "targets0" / "sensor.yaml";
   ReplaceInFile(yaml, "id: 7, hand: left", "id: 7, hand: right");
   ExpectOpenError(dir, {"targets0/sensor.yaml: targets[1].hand: 'right' is already the hand of targets[0] (id 3)"});
@@ -321,29 +336,33 @@ TEST(EurocDataset, TargetsYamlAllowsOneTargetPerHand) {
 
 // A first timestamp of -5 was accepted, and a run then spanned 1.6e18 ns.
 TEST(EurocDataset, NegativeTimestampIsAnError) {
-  const fs::path dir = WriteSmallDataset("negative_time");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "negative_time");
   ReplaceInFile(dir / "mav0" / "cam0" / "data.csv", "1000000000,1000000000.png", "-5,1000000000.png");
   ExpectOpenError(dir, {"cam0/data.csv:2: timestamp [ns]: -5 is negative"});
-  const fs::path truth_dir = WriteSmallDataset("negative_truth_time");
+  const fs::path truth_dir = WriteSmallDataset(scratch, "negative_truth_time");
   ReplaceInFile(truth_dir / "mav0" / "targets0" / "data.csv", "1000000000,3,", "-5,3,");
   ExpectOpenError(truth_dir, {"targets0/data.csv:2: timestamp [ns]: -5 is negative"});
 }
 
 TEST(EurocDataset, GroundTruthForAnUnknownTargetIsAnError) {
-  const fs::path dir = WriteSmallDataset("truth_id");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "truth_id");
   ReplaceInFile(dir / "mav0" / "targets0" / "data.csv", "1100000000,7,", "1100000000,8,");
   ExpectOpenError(dir, {"targets0/data.csv:5", "id 8 is not a target"});
 }
 
 TEST(EurocDataset, GroundTruthOutOfOrderIsAnError) {
-  const fs::path dir = WriteSmallDataset("truth_order");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "truth_order");
   ReplaceInFile(dir / "mav0" / "targets0" / "data.csv", "1100000000,7,", "1000000000,7,");
   ExpectOpenError(dir, {"targets0/data.csv:5", "sorted by time"});
 }
 
 // Within one time any id order is valid (id 7 before id 3 was rejected as out of order).
 TEST(EurocDataset, GroundTruthInAnyIdOrderWithinOneTimeIsAccepted) {
-  const fs::path dir = WriteSmallDataset("truth_id_order");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "truth_id_order");
   const fs::path truth = dir / "mav0" / "targets0" / "data.csv";
   std::string text = ReadText(truth);
   const std::size_t row3 = text.find("1100000000,3,");
@@ -364,10 +383,11 @@ TEST(EurocDataset, GroundTruthInAnyIdOrderWithinOneTimeIsAccepted) {
 }
 
 TEST(EurocDataset, GroundTruthTwiceForOneTimeAndIdIsAnError) {
-  const fs::path dir = WriteSmallDataset("truth_twice");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "truth_twice");
   ReplaceInFile(dir / "mav0" / "targets0" / "data.csv", "1100000000,7,", "1100000000,3,");
   ExpectOpenError(dir, {"targets0/data.csv:5", "(1100000000, id 3) appears twice"});
-  const fs::path corners = WriteSmallDataset("corners_twice");
+  const fs::path corners = WriteSmallDataset(scratch, "corners_twice");
   ReplaceInFile(corners / "mav0" / "targets0" / "corners.csv", "1100000000,3,0,", "1000000000,3,0,");
   ExpectOpenError(corners, {"targets0/corners.csv:3", "(1000000000, id 3, camera 0) appears twice"});
 }
@@ -375,7 +395,8 @@ TEST(EurocDataset, GroundTruthTwiceForOneTimeAndIdIsAnError) {
 // A byte-order mark before the header ('\ufeff#timestamp [ns]' is not an integer) is read as
 // in YAML: skipped.
 TEST(EurocDataset, Utf8ByteOrderMarkInCsvFilesIsAccepted) {
-  const fs::path dir = WriteSmallDataset("bom");
+  const ScratchDir scratch;
+  const fs::path dir = WriteSmallDataset(scratch, "bom");
   for (const char* file : {"cam0/data.csv", "cam1/data.csv", "targets0/data.csv", "targets0/corners.csv"}) {
     const fs::path path = dir / "mav0" / file;
     WriteText(path, "\xEF\xBB\xBF" + ReadText(path));
@@ -390,7 +411,8 @@ TEST(EurocDataset, Utf8ByteOrderMarkInCsvFilesIsAccepted) {
 }
 
 TEST(EurocDataset, WriterRejectsNonIncreasingTimestampsAndWrongImages) {
-  const fs::path dir = FreshDir("writer_checks");
+  const ScratchDir scratch;
+  const fs::path dir = FreshDir(scratch, "writer_checks");
   EurocWriter writer(dir, SmallRig());
   writer.Write(10, Pattern({64, 48}, 0), Pattern({64, 48}, 1));
   EXPECT_THROW(writer.Write(10, Pattern({64, 48}, 0), Pattern({64, 48}, 1)), std::invalid_argument);
@@ -399,7 +421,8 @@ TEST(EurocDataset, WriterRejectsNonIncreasingTimestampsAndWrongImages) {
 }
 
 TEST(EurocDataset, NotADatasetIsAnError) {
-  ExpectOpenError(FreshDir("empty"), {"not an ASL/EuRoC dataset"});
+  const ScratchDir scratch;
+  ExpectOpenError(FreshDir(scratch, "empty"), {"not an ASL/EuRoC dataset"});
 }
 
 }  // namespace
