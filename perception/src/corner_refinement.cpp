@@ -33,7 +33,7 @@ std::optional<Eigen::Vector2d> Intersect(const Line& l0, const Line& l1) {
   return A.inverse() * Eigen::Vector2d(l0.rho, l1.rho);
 }
 
-struct Sample {
+struct EdgeSample {
   double x, y;  // normalised coordinates of the pixel centre
   double value;  // grey level
 };
@@ -56,7 +56,7 @@ void ClipSlab(double c, double d, double lo, double hi, double& x_lo, double& x_
 template <typename ToNormalized>
 void CollectBand(const cv::Mat& grey, const ToNormalized& to_normalized, const Eigen::Vector2d& a,
                  const Eigen::Vector2d& b, double half_width_px, double end_margin_px,
-                 int max_samples, std::vector<Sample>& band) {
+                 int max_samples, std::vector<EdgeSample>& band) {
   band.clear();
   const Eigen::Vector2d d = b - a;
   const double length = d.norm();
@@ -91,7 +91,7 @@ void CollectBand(const cv::Mat& grey, const ToNormalized& to_normalized, const E
 // so the fitted line is unbiased, and one exp per pixel.
 using EdgeParams = Eigen::Matrix<double, 5, 1>;
 
-double EvaluateEdge(const std::vector<Sample>& band, double f_px, const EdgeParams& p,
+double EvaluateEdge(const std::vector<EdgeSample>& band, double f_px, const EdgeParams& p,
                     Eigen::Matrix<double, 5, 5>& JtJ, EdgeParams& Jtr) {
   const double c = std::cos(p(0)), s = std::sin(p(0));
   const double rho = p(1), dark = p(2), contrast = p(3), k = f_px / p(4), inv_blur = 1.0 / p(4);
@@ -99,7 +99,7 @@ double EvaluateEdge(const std::vector<Sample>& band, double f_px, const EdgePara
   double h00 = 0, h01 = 0, h02 = 0, h03 = 0, h04 = 0, h11 = 0, h12 = 0, h13 = 0, h14 = 0;
   double h22 = 0, h23 = 0, h24 = 0, h33 = 0, h34 = 0, h44 = 0;
   double g0 = 0, g1 = 0, g2 = 0, g3 = 0, g4 = 0, cost = 0;
-  for (const Sample& q : band) {
+  for (const EdgeSample& q : band) {
     const double z = (c * q.x + s * q.y - rho) * k;
     const double S = 1.0 / (1.0 + std::exp(-z));
     const double r = dark + contrast * S - q.value;
@@ -127,7 +127,7 @@ double EvaluateEdge(const std::vector<Sample>& band, double f_px, const EdgePara
 // only the line (angle, rho), when `warm` is false and dark, contrast and blur are estimated
 // here, or a whole previous fit of the same edge. Returns false when the band holds no clear
 // edge; otherwise theta is the fit and rms its residual [grey levels].
-bool FitEdge(const std::vector<Sample>& band, double f_px, bool warm, EdgeParams& theta,
+bool FitEdge(const std::vector<EdgeSample>& band, double f_px, bool warm, EdgeParams& theta,
              double& rms) {
   if (band.size() < 12) return false;
   constexpr double kMinContrast = 10;  // grey levels
@@ -136,7 +136,7 @@ bool FitEdge(const std::vector<Sample>& band, double f_px, bool warm, EdgeParams
     const double c = std::cos(theta(0)), s = std::sin(theta(0));
     double sum_neg = 0, sum_pos = 0;
     int n_neg = 0, n_pos = 0;
-    for (const Sample& q : band) {
+    for (const EdgeSample& q : band) {
       if (c * q.x + s * q.y < theta(1)) {
         sum_neg += q.value;
         ++n_neg;
@@ -203,7 +203,7 @@ RefinedCorners Refine(const cv::Mat& grey, const calibration::CameraModel& camer
       std::min(settings.max_half_width_px, settings.band_fraction * cell_px);
   if (half_width < settings.min_half_width_px) return result;
 
-  std::vector<Sample> band;
+  std::vector<EdgeSample> band;
   band.reserve(512);
   Corners2d px = corners_px;
   std::array<Line, 4> lines;

@@ -6,15 +6,13 @@
 #include <string>
 
 #include "pointguard/calibration/apriltag_family.h"
+#include "skew.h"
 
 namespace pointguard::perception {
-namespace {
 
-Eigen::Matrix3d Hat(const Eigen::Vector3d& w) {
-  Eigen::Matrix3d W;
-  W << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
-  return W;
-}
+using internal::Hat;
+
+namespace {
 
 // The image of the tag centre: where the diagonals of the (undistorted) quad cross.
 Eigen::Vector2d QuadCentre(const Corners2d& xy) {

@@ -6,7 +6,11 @@
 #include <Eigen/Dense>
 #include <opencv2/calib3d.hpp>
 
+#include "skew.h"
+
 namespace pointguard::perception {
+
+using internal::Hat;
 
 std::array<Eigen::Vector3d, 4> TagCornersInTag(double tag_size_m) {
   const double h = tag_size_m / 2;
@@ -41,12 +45,6 @@ std::optional<Eigen::Isometry3d> EstimateTagPoseMono(const calibration::CameraMo
 
 namespace {
 
-Eigen::Matrix3d Hat(const Eigen::Vector3d& w) {
-  Eigen::Matrix3d W;
-  W << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
-  return W;
-}
-
 // exp of a twist [w; v] on SE(3), applied on the left.
 Eigen::Isometry3d ExpSE3(const Eigen::Matrix<double, 6, 1>& xi) {
   const Eigen::Vector3d w = xi.head<3>(), v = xi.tail<3>();
@@ -69,7 +67,7 @@ Eigen::Isometry3d ExpSE3(const Eigen::Matrix<double, 6, 1>& xi) {
   return X;
 }
 
-struct Normal {
+struct NormalEquations {
   Eigen::Matrix<double, 6, 6> JtJ = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Matrix<double, 6, 1> Jtr = Eigen::Matrix<double, 6, 1>::Zero();
   double cost = 0;  // sum of squared errors [px^2]
@@ -78,10 +76,10 @@ struct Normal {
 
 // Normal equations of the 16 pixel-scaled residuals at X_C0T, for a left perturbation
 // of X_C0T expressed in C0.
-Normal Linearize(const Eigen::Isometry3d& X_C0T, const Eigen::Isometry3d& X_C1C0,
-                 const std::array<Eigen::Vector3d, 4>& p_T, const Corners2d& xy0,
-                 const Corners2d& xy1, double f0, double f1) {
-  Normal n;
+NormalEquations Linearize(const Eigen::Isometry3d& X_C0T, const Eigen::Isometry3d& X_C1C0,
+                          const std::array<Eigen::Vector3d, 4>& p_T, const Corners2d& xy0,
+                          const Corners2d& xy1, double f0, double f1) {
+  NormalEquations n;
   for (int cam = 0; cam < 2; ++cam) {
     const Corners2d& xy = cam == 0 ? xy0 : xy1;
     const double f = cam == 0 ? f0 : f1;
@@ -130,7 +128,7 @@ std::optional<StereoTagFit> FitTagPoseStereo(const Eigen::Isometry3d& X_C0C1,
   if (!X_C0T.matrix().allFinite()) return std::nullopt;
 
   const Eigen::Isometry3d X_C1C0 = X_C0C1.inverse();
-  Normal n = Linearize(X_C0T, X_C1C0, p_T, xy0, xy1, f0_px, f1_px);
+  NormalEquations n = Linearize(X_C0T, X_C1C0, p_T, xy0, xy1, f0_px, f1_px);
   if (!n.valid) return std::nullopt;
   double lambda = 1e-6;
   StereoTagFit fit;
@@ -140,7 +138,7 @@ std::optional<StereoTagFit> FitTagPoseStereo(const Eigen::Isometry3d& X_C0C1,
     const Eigen::Matrix<double, 6, 1> step = -A.ldlt().solve(n.Jtr);
     if (!step.allFinite()) return std::nullopt;
     const Eigen::Isometry3d candidate = ExpSE3(step) * X_C0T;
-    const Normal next = Linearize(candidate, X_C1C0, p_T, xy0, xy1, f0_px, f1_px);
+    const NormalEquations next = Linearize(candidate, X_C1C0, p_T, xy0, xy1, f0_px, f1_px);
     if (next.valid && next.cost <= n.cost) {
       X_C0T = candidate;
       const bool converged = n.cost - next.cost < 1e-12 * (1.0 + n.cost) || step.norm() < 1e-12;
