@@ -29,9 +29,9 @@ using control::SegmentDescription;
 
 // Walks the YAML tree, remembering the line of every field it reads so that the model's own
 // validation errors, which name field paths, can be located in the file too.
-class Reader {
+class RobotYamlReader {
  public:
-  explicit Reader(std::string_view source) : source_(source) {}
+  explicit RobotYamlReader(std::string_view source) : source_(source) {}
 
   RobotDescription Read(const YAML::Node& root) {
     RobotDescription d;
@@ -343,11 +343,11 @@ std::string ReadFile(const std::filesystem::path& file) {
 }  // namespace
 
 control::RobotDescription ParseRobotDescription(std::string_view yaml_text, std::string_view source) {
-  return Reader(source).Read(ParseYaml(yaml_text, source));
+  return RobotYamlReader(source).Read(ParseYaml(yaml_text, source));
 }
 
 control::RobotModel ParseRobotModel(std::string_view yaml_text, std::string_view source) {
-  Reader reader(source);
+  RobotYamlReader reader(source);
   const RobotDescription description = reader.Read(ParseYaml(yaml_text, source));
   try {
     return control::RobotModel(description);

@@ -17,9 +17,9 @@ namespace {
 
 using Eigen::Vector3d;
 
-class Reader {
+class ScenarioReader {
  public:
-  Reader(std::string_view source, const control::RobotModel& model) : source_(source), model_(model) {}
+  ScenarioReader(std::string_view source, const control::RobotModel& model) : source_(source), model_(model) {}
 
   ScenarioSpec Read(const YAML::Node& root) {
     ScenarioSpec s;
@@ -222,7 +222,7 @@ ScenarioSpec ParseScenario(std::string_view yaml_text, std::string_view source, 
   } catch (const std::runtime_error& e) {
     throw ScenarioFileError(e.what());
   }
-  return Reader(source, model).Read(root);
+  return ScenarioReader(source, model).Read(root);
 }
 
 ScenarioSpec LoadScenarioFile(const std::filesystem::path& file, const control::RobotModel& model) {

@@ -16,10 +16,9 @@ using control::Primitive;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 
-constexpr double kPi = std::numbers::pi;
-
 double CapsuleVolume(double radius, double length) {
-  return kPi * radius * radius * length + 4.0 / 3.0 * kPi * radius * radius * radius;
+  using std::numbers::pi;
+  return pi * radius * radius * length + 4.0 / 3.0 * pi * radius * radius * radius;
 }
 
 double CoreDistance(const Primitive& p, const Vector3d& x) {
