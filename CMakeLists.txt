@@ -76,8 +76,11 @@ endfunction()
 # nlohmann/json and CLI11 templates again, which a PCH does not save (two thirds of their
 # compile time is template instantiation). Compiling them eight to a translation unit does it
 # once per batch. Files in one batch share a TU, so their file-local names must differ.
+# So are the libraries of calibration/, datasets/, perception/, robot_sim/ (and its model/) and
+# app/; control/ compiles file by file, so that its benchmarks keep measuring the code
+# generation they always did.
 # OFF compiles every file on its own (the way to check that a file includes what it uses).
-option(POINTGUARD_UNITY "Compile the test suites, the app library and the command-line tool in unity batches" ON)
+option(POINTGUARD_UNITY "Compile the test suites, the libraries but control/ and runtime/, and the command-line tool in unity batches" ON)
 set(POINTGUARD_UNITY_BATCH_SIZE 8 CACHE STRING "source files per unity batch")
 # pointguard_unity_build(TARGET): batches TARGET's sources when POINTGUARD_UNITY is on.
 function(pointguard_unity_build target)

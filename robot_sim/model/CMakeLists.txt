@@ -14,3 +14,4 @@ target_link_libraries(pointguard_robot_model
   PUBLIC pointguard::control urdfdom::urdfdom_model
   PRIVATE pointguard::warnings yaml-cpp tinyxml2::tinyxml2 assimp::assimp Qhull::qhull_r)
 pointguard_precompile_headers(pointguard_robot_model <Eigen/Core> <Eigen/Geometry> <yaml-cpp/yaml.h>)
+pointguard_unity_build(pointguard_robot_model)
