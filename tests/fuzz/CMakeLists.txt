@@ -9,6 +9,12 @@
 #     POINTGUARD_FUZZ_SMOKE_SECONDS (no coverage guidance, no sanitizer: crashes and hangs).
 set(POINTGUARD_FUZZ_SMOKE_SECONDS 10 CACHE STRING "seconds of fuzzing per target in the ctest smoke run")
 
+# The gcc build's driver is the same for every target: compiled once, linked into each.
+if(NOT POINTGUARD_FUZZ)
+  add_library(pointguard_fuzz_replay_main OBJECT replay_main.cpp)
+  target_link_libraries(pointguard_fuzz_replay_main PRIVATE pointguard::warnings)
+endif()
+
 # pointguard_add_fuzz(NAME LIBS ...)
 function(pointguard_add_fuzz name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
@@ -17,7 +23,8 @@ function(pointguard_add_fuzz name)
     add_executable(${target} ${name}_fuzz.cpp)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   else()
-    add_executable(${target} ${name}_fuzz.cpp replay_main.cpp)
+    add_executable(${target} ${name}_fuzz.cpp)
+    target_link_libraries(${target} PRIVATE pointguard_fuzz_replay_main)
   endif()
   target_link_libraries(${target} PRIVATE ${ARG_LIBS} pointguard::warnings)
   target_compile_definitions(${target} PRIVATE POINTGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
