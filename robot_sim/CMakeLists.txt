@@ -7,8 +7,8 @@ pointguard_add_library(robot_sim DEPENDS pointguard::control pointguard::robot_m
 pointguard_unity_build(pointguard_robot_sim)
 # Two files compile on their own. The renderer's Impl holds file-local types, which GCC reports
 # (-Wsubobject-linkage) once the file is included into a batch as if it were a header. The
-# reach benchmark is being reworked, and its file-local kInf and Contains are also names in
-# control_loop.cpp and stereo_renderer.cpp.
+# reach benchmark's file-local kInf and Contains are also names in control_loop.cpp and
+# stereo_renderer.cpp.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/stereo_renderer.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/reach_benchmark.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # robot_sim/model/: pointguard::robot_model (robot files, URDF/SRDF import, capsule fitting), no OpenCV.

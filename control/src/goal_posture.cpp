@@ -13,6 +13,19 @@ bool Contains(std::span<const int> list, int value) { return std::find(list.begi
 
 }  // namespace
 
+std::vector<int> ArmJoints(const RobotModel& model, Hand hand) {
+  std::vector<int> joints;
+  const size_t h = HandIndex(hand);
+  if (model.end_effectors().size() <= h) return joints;
+  const std::span<const int> body = model.support(model.upper_body_link());
+  const int tip = model.end_effectors()[h].tip_point;
+  for (const int j : model.support(model.points()[static_cast<size_t>(tip)].link)) {
+    if (!Contains(body, j)) joints.push_back(j);
+  }
+  std::sort(joints.begin(), joints.end());
+  return joints;
+}
+
 GoalPostureSearch::GoalPostureSearch(const RobotModel& model, const GoalPostureOptions& options, std::uint64_t seed)
     : model_(model),
       options_(options),
@@ -25,14 +38,9 @@ GoalPostureSearch::GoalPostureSearch(const RobotModel& model, const GoalPostureO
   J_.resize(3, model.num_joints());
   q_work_ = q_candidate_ = JointVector::Zero(model.num_joints());
   if (model.end_effectors().size() < kNumHands) return;  // nothing to search (the controller refuses such a model)
-  const std::span<const int> body = model.support(model.upper_body_link());
   for (const Hand hand : kHands) {
-    const size_t h = HandIndex(hand);
-    tip_point_[h] = model.end_effectors()[h].tip_point;
-    for (const int j : model.support(model.points()[static_cast<size_t>(tip_point_[h])].link)) {
-      if (!Contains(body, j)) arm_joints_[h].push_back(j);
-    }
-    std::sort(arm_joints_[h].begin(), arm_joints_[h].end());
+    tip_point_[HandIndex(hand)] = model.end_effectors()[HandIndex(hand)].tip_point;
+    arm_joints_[HandIndex(hand)] = ArmJoints(model, hand);
   }
 }
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "pointguard/control/collision_world.h"
+#include "pointguard/control/goal_posture.h"
 #include "pointguard/control/kinematics.h"
 #include "pointguard/robot_sim/scenario.h"
 
@@ -47,10 +48,9 @@ ReachSetup::ReachSetup(const control::RobotModel& model, const control::Controll
   tip_point_ = {model.PointIndex(config.right_tip), model.PointIndex(config.left_tip)};
   // Arm joints: those that move a tip but not the upper body (the heel, the virtual link and
   // the torso stay at rest, so every goal is reachable by the arms alone).
-  const std::span<const int> body = model.support(model.upper_body_link());
-  for (const int p : tip_point_) {
-    for (const int j : model.support(model.points()[static_cast<size_t>(p)].link)) {
-      if (!Contains(body, j) && !Contains(arm_joints_, j)) arm_joints_.push_back(j);
+  for (const Hand hand : control::kHands) {
+    for (const int j : control::ArmJoints(model, hand)) {
+      if (!Contains(arm_joints_, j)) arm_joints_.push_back(j);
     }
   }
   std::sort(arm_joints_.begin(), arm_joints_.end());

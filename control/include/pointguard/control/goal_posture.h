@@ -29,6 +29,10 @@
 
 namespace pointguard::control {
 
+// The joints between the upper body and `hand`'s tip (ascending): those that move the tip but
+// not the upper body. Empty for a model without that end-effector.
+std::vector<int> ArmJoints(const RobotModel& model, Hand hand);
+
 struct GoalPostureOptions {
   int starts = 8;               // the current arm, then starts - 1 drawn within the limits
   int iterations = 40;          // damped least squares steps per start
