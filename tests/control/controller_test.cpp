@@ -579,6 +579,7 @@ TEST(ControllerAllocation, StepAndRunTimeSettersAllocateNothing) {
     ControllerConfig config = ControllerConfig::FromModel(model);
     config.mode = mode;
     config.pointing = true;
+    config.goal_posture_search = true;
     Controller controller(model, config);
     VectorXd q = model.rest_configuration();
     VectorXd q_next = q;

@@ -128,12 +128,12 @@ TEST(ReachBenchmark, AGoalBeyondTheArmEndsAtAJointLimit) {
   EXPECT_GT(t.final_error_m[0], 0.3);
 }
 
-// A sampled free goal (trial 355 of `reach --seed 11`) that the controller does not reach: the
-// left forearm comes to rest on the chest at d_b, the hand 19 mm short. When the controller
+// A sampled free goal (trial 183 of `reach --seed 11`) that the controller does not reach: the
+// right forearm comes to rest on the chest at d_b, the hand 27 mm short. When the controller
 // learns to escape it, take another local minimum from trials.csv.
 TEST(ReachBenchmark, AForearmRestingOnTheChestIsALocalMinimum) {
   const ReachSetup setup(Humanoid(), ReachConfig());
-  const ReachTrial t = setup.Run(setup.SampleGoal(GoalSet::kFree, 366));
+  const ReachTrial t = setup.Run(setup.SampleGoal(GoalSet::kFree, 194));
   EXPECT_EQ(t.outcome, ReachOutcome::kLocalMinimum) << ReachOutcomeName(t.outcome) << " " << t.limit_joint;
   EXPECT_GT(t.max_final_error_m(), 0.01);
   EXPECT_LT(t.closest_distance_m, ReachConfig().d_a) << t.closest_a << " / " << t.closest_b;
@@ -155,6 +155,16 @@ TEST(ReachBenchmark, InTheQpModeTheGazeDoesNotBendTheTorsoAwayFromTheHands) {
   EXPECT_EQ(t.outcome, ReachOutcome::kReached) << ReachOutcomeName(t.outcome);
   EXPECT_EQ(t_equal.outcome, ReachOutcome::kJointLimit) << ReachOutcomeName(t_equal.outcome);
   EXPECT_TRUE(t_equal.limit_joint.starts_with("torso_")) << t_equal.limit_joint;
+}
+
+// The same goal with goal postures on: the hand goes round along the joint path instead.
+TEST(ReachBenchmark, WithGoalPosturesTheForearmOnTheChestGoesRound) {
+  control::ControllerConfig config = ReachConfig();
+  config.goal_posture_search = true;
+  const ReachSetup setup(Humanoid(), config);
+  const ReachTrial t = setup.Run(setup.SampleGoal(GoalSet::kFree, 194));
+  EXPECT_EQ(t.outcome, ReachOutcome::kReached) << ReachOutcomeName(t.outcome);
+  EXPECT_EQ(t.penetrations, 0);
 }
 
 TEST(ReachBenchmark, ASlowReferenceStillMovingAtTheEndIsATimeout) {
