@@ -11,17 +11,14 @@
 #include "pointguard/app/generate/dataset_generator.h"
 #include "pointguard/datasets/euroc_dataset.h"
 #include "support/child_process.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::datasets {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("pg_generate_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
+using pointguard::testing::ScratchDir;
 
 app::GenerateOptions SmallRun(const std::string& scenario, const fs::path& out) {
   app::GenerateOptions options;
@@ -43,7 +40,8 @@ std::string ReadBytes(const fs::path& path) {
 }
 
 TEST(Generate, DatasetReadsBackAsRendered) {
-  const fs::path dir = FreshDir("roundtrip");
+  const ScratchDir scratch;
+  const fs::path dir = scratch / "roundtrip";
   const app::GenerateOptions options = SmallRun("random_walk", dir);
   const app::GenerateReport report = app::GenerateDataset(options);
   ASSERT_EQ(report.frames, 5u);
@@ -85,7 +83,8 @@ TEST(Generate, DatasetReadsBackAsRendered) {
 }
 
 TEST(Generate, SameOptionsGiveTheSameBytes) {
-  const fs::path a = FreshDir("bytes_a"), b = FreshDir("bytes_b");
+  const ScratchDir scratch;
+  const fs::path a = scratch / "bytes_a", b = scratch / "bytes_b";
   app::GenerateDataset(SmallRun("arc", a));
   app::GenerateDataset(SmallRun("arc", b));
   std::size_t files = 0;
@@ -99,7 +98,8 @@ TEST(Generate, SameOptionsGiveTheSameBytes) {
 }
 
 TEST(Generate, OccludedScenarioRecordsTheOcclusion) {
-  const fs::path dir = FreshDir("occluded");
+  const ScratchDir scratch;
+  const fs::path dir = scratch / "occluded";
   app::GenerateOptions options = SmallRun("occluded", dir);
   options.duration_s = 2.0;
   options.noise_sigma = 0;
@@ -116,7 +116,8 @@ TEST(Generate, OccludedScenarioRecordsTheOcclusion) {
 }
 
 TEST(Generate, MotionBlurKeepsTheFrameTimeTruth) {
-  app::GenerateOptions options = SmallRun("fast", FreshDir("blur"));
+  const ScratchDir scratch;
+  app::GenerateOptions options = SmallRun("fast", scratch / "blur");
   options.noise_sigma = 0;
   app::SyntheticSequence sharp(options);
   options.exposure_s = 0.02;
@@ -131,7 +132,8 @@ TEST(Generate, MotionBlurKeepsTheFrameTimeTruth) {
 }
 
 TEST(Generate, BadOptionsNameTheOption) {
-  app::GenerateOptions options = SmallRun("arc", FreshDir("bad"));
+  const ScratchDir scratch;
+  app::GenerateOptions options = SmallRun("arc", scratch / "bad");
   options.rate_hz = -1;
   try {
     app::GenerateDataset(options);
@@ -139,14 +141,15 @@ TEST(Generate, BadOptionsNameTheOption) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("--rate"), std::string::npos) << e.what();
   }
-  options = SmallRun("spiral", FreshDir("bad2"));
+  options = SmallRun("spiral", scratch / "bad2");
   EXPECT_THROW(app::GenerateDataset(options), std::invalid_argument);
 }
 
 // SIGINT during `generate` left empty data.csv files beside the images and half a line in
 // corners.csv: now it ends after a whole frame, and the dataset reads back.
 TEST(GenerateRoundTrip, SigintLeavesWholeFramesThatReadBack) {
-  const fs::path out = FreshDir("sigint");
+  const ScratchDir scratch;
+  const fs::path out = scratch / "sigint";
   ASSERT_TRUE(fs::exists(pointguard::testing::PointguardBinary())) << pointguard::testing::PointguardBinary();
   const pid_t child = pointguard::testing::SpawnPointguard(
       {"generate", "static", "--duration", "600", "--width", "160", "--height", "120", "--out", out.string()}, true);
@@ -167,7 +170,6 @@ TEST(GenerateRoundTrip, SigintLeavesWholeFramesThatReadBack) {
     ASSERT_FALSE(text.empty()) << file;
     EXPECT_EQ(text.back(), '\n') << file << " ends in a whole line";
   }
-  fs::remove_all(out);
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 // Golden detections on real photographs: libapriltag's own reference files (upstream's
 // test/data) and ViSP's AprilTag images. See tests/perception/data/README.md.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -15,6 +14,7 @@
 
 #include "pointguard/calibration/apriltag_detector.h"
 #include "pointguard/perception/detect_images.h"
+#include "support/scratch_dir.h"
 
 namespace pointguard::perception {
 namespace {
@@ -163,9 +163,8 @@ TEST(DetectImages, PrintsOneJsonLinePerImageAndNamesUnreadableOnes) {
 
 // A PNG whose header claims 60000x60000 stopped the batch with OpenCV's text and no file name.
 TEST(DetectImages, AnImageOpenCvThrowsForIsNamedAndTheBatchGoesOn) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("pg_detect_huge_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::filesystem::path huge = dir / "huge.png";
+  const pointguard::testing::ScratchDir scratch;
+  const std::filesystem::path huge = scratch / "huge.png";
   {
     // IHDR 60000x60000 8-bit grey with its CRC, then IEND: OpenCV refuses it with an exception.
     const unsigned char png[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R',
@@ -188,7 +187,6 @@ TEST(DetectImages, AnImageOpenCvThrowsForIsNamedAndTheBatchGoesOn) {
   EXPECT_EQ(code, 1);
   EXPECT_NE(err.str().find(huge.string() + ": cannot be read as an image"), std::string::npos) << err.str();
   EXPECT_NE(out.str().find(good.string()), std::string::npos) << "the next image is still detected";
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
