@@ -284,12 +284,14 @@ void Controller::PlanPosturePath(const std::array<bool, kNumHands>& new_goal) {
   }
   on_path_ = {};
   if (!search[0] && !search[1]) return;
-  if (!posture_search_.Search(q_, goal_, search, path_goal_)) return;
+  // No detour where the direct way gets there.
+  if (posture_search_.DirectWayReaches(q_, goal_, search) || !posture_search_.Search(q_, goal_, search, path_goal_)) return;
   path_start_ = q_;
   double longest = 0.0;  // rad or m, the largest joint move
   for (Eigen::Index j = 0; j < n_; ++j) longest = std::max(longest, std::abs(path_goal_[j] - path_start_[j]));
   path_duration_s_ = std::max(kMinPathDurationS, longest / config_.posture_path_speed);
   path_time_s_ = 0.0;
+  path_ticks_ = 0;
   path_lag_m_ = {};
   on_path_ = search;
 }
@@ -299,7 +301,15 @@ void Controller::FollowPosturePath() {
   // straight joint path (only the arm joints move along it; the rest is today's q). Each tick
   // restarts the hand's line there, as 10 Hz goals do; at the end the line goes to the goal.
   // The path waits for a hand that lags (held by a damper, or slower than the path): a path
-  // that ran ahead would hand it a straight line through whatever held it.
+  // that ran ahead would hand it a straight line through whatever held it. Every
+  // kPathRecheckTicks the direct way is tried from here: once it gets there, the detour ends.
+  if (++path_ticks_ % kPathRecheckTicks == 0 && posture_search_.DirectWayReaches(q_, goal_, on_path_)) {
+    for (size_t h = 0; h < kNumHands; ++h) {
+      if (on_path_[h]) trajectory_[h].Start(result_.p_W_hand[h], goal_[h]);
+    }
+    on_path_ = {};
+    return;
+  }
   const double lag = std::max(path_lag_m_[0], path_lag_m_[1]);
   path_time_s_ += config_.dt * std::clamp(1.0 - lag / kPathLagM, kMinPathRate, 1.0);
   const double s = std::min(1.0, path_time_s_ / path_duration_s_);

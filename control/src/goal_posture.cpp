@@ -36,6 +36,7 @@ GoalPostureSearch::GoalPostureSearch(const RobotModel& model, const GoalPostureO
       report_(static_cast<int>(model.collision_pairs().size()) + 1) {
   options_.starts = std::clamp(options_.starts, 1, kMaxStarts);
   J_.resize(3, model.num_joints());
+  J_y_.resize(model.num_joints());
   q_work_ = q_candidate_ = JointVector::Zero(model.num_joints());
   if (model.end_effectors().size() < kNumHands) return;  // nothing to search (the controller refuses such a model)
   for (const Hand hand : kHands) {
@@ -90,6 +91,85 @@ bool GoalPostureSearch::PathClear(const JointVector& q_from, const JointVector& 
     if (!(Clearance(q_candidate_) >= on_path)) return false;
   }
   return true;
+}
+
+bool GoalPostureSearch::DirectWayReaches(const JointVector& q, const std::array<Eigen::Vector3d, kNumHands>& p_W_goal,
+                                         const std::array<bool, kNumHands>& hands) {
+  evaluations_ = 0;
+  if (tip_point_[0] < 0 || tip_point_[1] < 0) return false;
+  const double lambda2 = options_.damping * options_.damping;
+  bool near_pair = false;  // the closest pair is within path_clearance_m, and J_y_ is its row
+  double near_distance = 0.0;
+  q_work_ = q;
+  for (int step = 0; step < options_.rollout_steps; ++step) {
+    ForwardKinematics(model_, q_work_, ws_);
+    bool arrived = true;
+    for (size_t h = 0; h < kNumHands; ++h) {
+      if (!hands[h]) continue;
+      const BodyPoint& tip = model_.points()[static_cast<size_t>(tip_point_[h])];
+      const Eigen::Vector3d p = ws_.PointInWorld(tip);
+      Eigen::Vector3d e = p_W_goal[h] - p;
+      const double error = e.norm();
+      if (error <= options_.rollout_arrival_m) continue;
+      arrived = false;
+      if (error > options_.rollout_step_m) e *= options_.rollout_step_m / error;
+      PointJacobian(model_, ws_, tip.link, p, J_);
+      Eigen::Matrix3d JJt = lambda2 * Eigen::Matrix3d::Identity();
+      for (const int j : arm_joints_[h]) JJt.noalias() += J_.col(j) * J_.col(j).transpose();
+      const Eigen::Vector3d y = JJt.ldlt().solve(e);
+      // The damper: J_y dq >= -rollout_damper (d - clearance_m), by moving dq along J_y.
+      double closing = 0.0, g2 = 0.0;
+      if (near_pair) {
+        for (const int j : arm_joints_[h]) {
+          closing += J_y_[j] * J_.col(j).dot(y);
+          g2 += J_y_[j] * J_y_[j];
+        }
+      }
+      const double allowed = -options_.rollout_damper * (near_distance - options_.clearance_m);
+      const double slide = near_pair && g2 > 1e-12 && closing < allowed ? (allowed - closing) / g2 : 0.0;
+      for (const int j : arm_joints_[h]) {
+        const Joint& joint = model_.joint(j);
+        q_work_[j] = std::clamp(q_work_[j] + J_.col(j).dot(y) + slide * J_y_[j], joint.lower, joint.upper);
+      }
+    }
+    near_pair = false;
+    ForwardKinematics(model_, q_work_, ws_);
+    world_.UpdatePoses(ws_);
+    world_.Evaluate(0.0, report_);
+    ++evaluations_;
+    if (report_.num_evaluated == 0) return arrived;
+    const SegmentDistance& pair = report_.closest;
+    if (!(pair.distance > 0.0)) return false;
+    if (arrived) return true;
+    if (pair.distance >= options_.path_clearance_m) continue;
+    RelativeNormalJacobian(model_, ws_, pair.link_a, pair.p_WA, pair.link_b, pair.p_WB, pair.nhat_BA_W,
+                           model_.all_joints(), J_y_);
+    near_pair = true;
+    near_distance = pair.distance;
+    // The push apart, z = rollout_push (path_clearance_m - d) J_y^T / |J_y|^2 over each arm,
+    // less its part that moves the tip: dq = z - J^T (J J^T + lambda^2 I)^-1 J z.
+    for (size_t h = 0; h < kNumHands; ++h) {
+      if (!hands[h]) continue;
+      double g2 = 0.0;
+      for (const int j : arm_joints_[h]) g2 += J_y_[j] * J_y_[j];
+      if (g2 < 1e-12) continue;
+      const BodyPoint& tip = model_.points()[static_cast<size_t>(tip_point_[h])];
+      PointJacobian(model_, ws_, tip.link, ws_.PointInWorld(tip), J_);
+      const double scale = options_.rollout_push * (options_.path_clearance_m - pair.distance) / g2;
+      Eigen::Matrix3d JJt = lambda2 * Eigen::Matrix3d::Identity();
+      Eigen::Vector3d Jz = Eigen::Vector3d::Zero();
+      for (const int j : arm_joints_[h]) {
+        JJt.noalias() += J_.col(j) * J_.col(j).transpose();
+        Jz.noalias() += J_.col(j) * (scale * J_y_[j]);
+      }
+      const Eigen::Vector3d y = JJt.ldlt().solve(Jz);
+      for (const int j : arm_joints_[h]) {
+        const Joint& joint = model_.joint(j);
+        q_work_[j] = std::clamp(q_work_[j] + scale * J_y_[j] - J_.col(j).dot(y), joint.lower, joint.upper);
+      }
+    }
+  }
+  return false;
 }
 
 bool GoalPostureSearch::Search(const JointVector& q, const std::array<Eigen::Vector3d, kNumHands>& p_W_goal,

@@ -1,7 +1,8 @@
-// The goal-posture search's cost (control/goal_posture.h): one Search per far goal pair, from
-// the rest posture, on the reaching benchmark's goals (robot_sim/reach_benchmark.h), beside
-// one Controller::Step for scale. It runs inside the Step that takes a far goal, so its time is
-// that Step's extra; the 5 ms period is the bound that matters.
+// The goal-posture search's cost (control/goal_posture.h): one DirectWayReaches and one Search
+// per far goal pair, from the rest posture, on the reaching benchmark's goals
+// (robot_sim/reach_benchmark.h). Both run inside the Step that takes a far goal (the rollout
+// also every 0.1 s on a path), so their time is that Step's extra; the 5 ms period is the bound
+// that matters.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -45,6 +46,31 @@ void BM_GoalPostureSearch(benchmark::State& state, const char* file, robot_sim::
   state.counters["found"] = benchmark::Counter(static_cast<double>(found), benchmark::Counter::kAvgIterations);
   state.counters["evaluations"] = benchmark::Counter(static_cast<double>(evaluations), benchmark::Counter::kAvgIterations);
 }
+void BM_DirectWayReaches(benchmark::State& state, const char* file, robot_sim::GoalSet set) {
+  const control::RobotModel& model = Model(file);
+  const robot_sim::ReachSetup setup(model, control::ControllerConfig::FromModel(model));
+  std::vector<robot_sim::ReachGoal> goals;
+  for (std::uint64_t seed = 11; seed < 11 + 32; ++seed) goals.push_back(setup.SampleGoal(set, seed));
+  const control::ControllerConfig config = control::ControllerConfig::FromModel(model);
+  control::GoalPostureSearch search(model, control::GoalPostureOptions{.clearance_m = config.d_b, .path_clearance_m = config.d_a});
+  const control::JointVector rest = model.rest_configuration();
+  size_t i = 0;
+  std::int64_t reaches = 0, evaluations = 0;
+  for (auto _ : state) {
+    reaches += search.DirectWayReaches(rest, goals[i].p_W, {true, true}) ? 1 : 0;
+    evaluations += search.evaluations();
+    i = (i + 1) % goals.size();
+  }
+  state.counters["reaches"] = benchmark::Counter(static_cast<double>(reaches), benchmark::Counter::kAvgIterations);
+  state.counters["evaluations"] = benchmark::Counter(static_cast<double>(evaluations), benchmark::Counter::kAvgIterations);
+}
+BENCHMARK_CAPTURE(BM_DirectWayReaches, humanoid_free, "robot_sim/models/humanoid.yaml", robot_sim::GoalSet::kFree)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_DirectWayReaches, humanoid_near_body, "robot_sim/models/humanoid.yaml", robot_sim::GoalSet::kNearBody)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_DirectWayReaches, talos_free, "robot_sim/robots/talos/talos.yaml", robot_sim::GoalSet::kFree)
+    ->Unit(benchmark::kMicrosecond);
+
 BENCHMARK_CAPTURE(BM_GoalPostureSearch, humanoid_free, "robot_sim/models/humanoid.yaml", robot_sim::GoalSet::kFree)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_GoalPostureSearch, humanoid_near_body, "robot_sim/models/humanoid.yaml", robot_sim::GoalSet::kNearBody)
@@ -56,8 +82,9 @@ BENCHMARK_CAPTURE(BM_GoalPostureSearch, talos_free, "robot_sim/robots/talos/talo
 
 int main(int argc, char** argv) {
   return pointguard::bench::RunWithSummary(argc, argv, [](const pointguard::bench::MedianCollector& c) {
-    for (const char* name : {"BM_GoalPostureSearch/humanoid_free", "BM_GoalPostureSearch/humanoid_near_body",
-                             "BM_GoalPostureSearch/talos_free"}) {
+    for (const char* name : {"BM_DirectWayReaches/humanoid_free", "BM_DirectWayReaches/humanoid_near_body",
+                             "BM_DirectWayReaches/talos_free", "BM_GoalPostureSearch/humanoid_free",
+                             "BM_GoalPostureSearch/humanoid_near_body", "BM_GoalPostureSearch/talos_free"}) {
       pointguard::bench::PrintGoal(name, c.MedianNs(name), 5e6);  // within the Step's 5 ms period
     }
   });

@@ -592,7 +592,7 @@ TEST(ControllerAllocation, StepAndRunTimeSettersAllocateNothing) {
     controller.SetTarget(Hand::kLeft, Vector3d(0.25, -0.10, 0.85));  // the arms must cross
     int near_ticks = 0, contact_ticks = 0, path_ticks = 0;
     for (int i = 0; i < 900; ++i) {
-      if (i == 600) controller.SetTarget(Hand::kRight, Vector3d(0.3, -0.3, 1.2));  // far: a goal-posture path
+      if (i == 600) controller.SetTarget(Hand::kRight, Vector3d(-0.3, -0.25, 1.25));  // behind the shoulder: a path
       if (i == 300) {
         controller.SetTarget(Hand::kRight, Vector3d(0.02, -0.03, 0.72));  // inside the body
         controller.SetTarget(Hand::kLeft, Vector3d(1.5, 0.4, 1.3));      // out of reach: pointed at
@@ -611,7 +611,8 @@ TEST(ControllerAllocation, StepAndRunTimeSettersAllocateNothing) {
     EXPECT_EQ(counter.Stop(), 0) << "Step() allocated in mode " << AvoidanceModeName(mode);
     EXPECT_GT(near_ticks, 0) << "the run must exercise collision avoidance, not only the green zone";
     EXPECT_GT(contact_ticks, 0) << "the goal inside the body must exercise the contact goal";
-    EXPECT_GT(path_ticks, 0) << "the far goals must exercise the goal-posture search and its path";
+    // Past 20 ticks (0.1 s) the path has tried the direct way again (DirectWayReaches) too.
+    EXPECT_GT(path_ticks, 20) << "the far goal must exercise the goal-posture search, its path and its re-checks";
   }
 }
 

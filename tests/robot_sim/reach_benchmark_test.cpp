@@ -128,12 +128,13 @@ TEST(ReachBenchmark, AGoalBeyondTheArmEndsAtAJointLimit) {
   EXPECT_GT(t.final_error_m[0], 0.3);
 }
 
-// A sampled free goal (trial 183 of `reach --seed 11`) that the controller does not reach: the
-// right forearm comes to rest on the chest at d_b, the hand 27 mm short. When the controller
+// A sampled free goal (free seed 366 of `reach --seed 11`) that the controller does not reach:
+// the left forearm comes to rest on the chest at d_b, the hand 19 mm short. (Free seed 194, the
+// right forearm's, was this test's until goal postures took it round.) When the controller
 // learns to escape it, take another local minimum from trials.csv.
 TEST(ReachBenchmark, AForearmRestingOnTheChestIsALocalMinimum) {
   const ReachSetup setup(Humanoid(), ReachConfig());
-  const ReachTrial t = setup.Run(setup.SampleGoal(GoalSet::kFree, 194));
+  const ReachTrial t = setup.Run(setup.SampleGoal(GoalSet::kFree, 366));
   EXPECT_EQ(t.outcome, ReachOutcome::kLocalMinimum) << ReachOutcomeName(t.outcome) << " " << t.limit_joint;
   EXPECT_GT(t.max_final_error_m(), 0.01);
   EXPECT_LT(t.closest_distance_m, ReachConfig().d_a) << t.closest_a << " / " << t.closest_b;
@@ -157,11 +158,17 @@ TEST(ReachBenchmark, InTheQpModeTheGazeDoesNotBendTheTorsoAwayFromTheHands) {
   EXPECT_TRUE(t_equal.limit_joint.starts_with("torso_")) << t_equal.limit_joint;
 }
 
-// The same goal with goal postures on: the hand goes round along the joint path instead.
+// Free seed 194: straight at its goal the right forearm comes to rest on the chest at d_b, 27 mm
+// short; the direct way's rollout sees it, and the hand goes round along a goal posture's path.
 TEST(ReachBenchmark, WithGoalPosturesTheForearmOnTheChestGoesRound) {
-  control::ControllerConfig config = ReachConfig();
-  config.goal_posture_search = true;
-  const ReachSetup setup(Humanoid(), config);
+  control::ControllerConfig straight = ReachConfig();
+  straight.goal_posture_search = false;
+  const ReachSetup straight_setup(Humanoid(), straight);
+  const ReachTrial stuck = straight_setup.Run(straight_setup.SampleGoal(GoalSet::kFree, 194));
+  EXPECT_EQ(stuck.outcome, ReachOutcome::kLocalMinimum) << ReachOutcomeName(stuck.outcome);
+
+  ASSERT_TRUE(ReachConfig().goal_posture_search) << "on by default";
+  const ReachSetup setup(Humanoid(), ReachConfig());
   const ReachTrial t = setup.Run(setup.SampleGoal(GoalSet::kFree, 194));
   EXPECT_EQ(t.outcome, ReachOutcome::kReached) << ReachOutcomeName(t.outcome);
   EXPECT_EQ(t.penetrations, 0);

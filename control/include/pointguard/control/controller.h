@@ -225,6 +225,8 @@ class Controller {
   static constexpr double kMinPathDurationS = 0.5;
   static constexpr double kPathLagM = 0.15;    // m, a hand this far behind its path point stops it...
   static constexpr double kMinPathRate = 0.25;  // ...down to this fraction of its pace
+  static constexpr int kPathRecheckTicks = 20;   // 0.1 s: how often a path tries the direct way
+  int path_ticks_ = 0;
   std::array<double, kNumHands> path_lag_m_{};
   GoalPostureSearch posture_search_;
   KinematicsWorkspace path_kinematics_;

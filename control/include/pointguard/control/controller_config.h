@@ -97,11 +97,10 @@ struct ControllerConfig {
   double pointing_reach = 0.9;       // fraction of the arm's length (elbow still bent)
 
   // Goal postures (goal_posture.h): a goal farther than posture_search_distance from its hand
-  // (not a pointing goal) is reached along the straight joint path to a searched posture, whose
-  // largest joint moves at posture_path_speed; without a clear one, along the straight line.
-  // Off by default: on the native humanoid it lifts reach success (96.1 -> 97.7 %), on TALOS's
-  // 7-joint arms its slow paths cost 34 points (docs/reaching.md).
-  bool goal_posture_search = false;
+  // (not a pointing goal) that the direct way does not reach is reached along the straight
+  // joint path to a searched posture, whose largest joint moves at posture_path_speed, until
+  // the direct way reaches from where the hand is; without a clear one, along the straight line.
+  bool goal_posture_search = true;
   double posture_search_distance = 0.15;  // m
   double posture_path_speed = 1.0;        // rad/s (m/s for a prismatic arm joint)
 

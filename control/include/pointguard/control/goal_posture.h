@@ -10,6 +10,11 @@
 // the one nearest the current posture whose straight joint path from it keeps every checked pair
 // clear. The controller then leads the hand along that path's tip positions.
 //
+// A detour is for goals the direct way does not reach. DirectWayReaches rolls the reactive
+// step out kinematically (each tip straight at its goal, a damper on the closest pair, the arm's
+// redundancy pushing it apart); the controller searches only when that fails, and leaves a path
+// as soon as it succeeds from where the hands are.
+//
 // Only the arm joints move (those between the upper body and each tip); the body, the head and
 // the base keep their values. Sized once at construction; Search allocates nothing and never
 // throws, and the same inputs give the same posture (the draws come from a fixed seed).
@@ -20,6 +25,7 @@
 #include <random>
 #include <vector>
 
+#include "pointguard/control/collision_gradient.h"
 #include "pointguard/control/collision_world.h"
 #include "pointguard/control/hand.h"
 #include "pointguard/control/kinematics.h"
@@ -42,6 +48,12 @@ struct GoalPostureOptions {
   double clearance_m = 0.01;    // m, every checked pair keeps more than this at the goal posture
   double path_clearance_m = 0.04;  // m, and this on the way (or the goal's own, when less)
   int path_checks = 16;         // postures checked along the straight joint path
+  // The direct way's rollout (DirectWayReaches).
+  double rollout_step_m = 0.02;     // m, the largest tip step
+  int rollout_steps = 150;          // steps at most: 3 m at rollout_step_m
+  double rollout_arrival_m = 0.01;  // m, a tip this close has got there
+  double rollout_damper = 0.5;      // a step closes the closest pair by at most this of d - clearance_m
+  double rollout_push = 1.0;        // of path_clearance_m - d, the redundancy's push apart per step
 };
 
 class GoalPostureSearch {
@@ -57,7 +69,18 @@ class GoalPostureSearch {
   bool Search(const JointVector& q, const std::array<Eigen::Vector3d, kNumHands>& p_W_goal,
               const std::array<bool, kNumHands>& search, JointVector& q_goal);
 
-  // Postures evaluated by the last Search (forward kinematics and collision checks), for cost.
+  // Whether the reactive step's own way gets each hand in `hands` from q to p_W_goal: a rollout
+  // in steps of at most rollout_step_m along the line to the goal (damped least squares over
+  // the arm joints), where a step may close the closest checked pair by at most rollout_damper
+  // of its distance beyond clearance_m (it slides instead), and the arm's redundancy pushes
+  // that pair apart while it is within path_clearance_m. True when every tip comes within
+  // rollout_arrival_m without a checked pair touching on the way. The other hand's arm keeps
+  // q's values; allocation-free.
+  bool DirectWayReaches(const JointVector& q, const std::array<Eigen::Vector3d, kNumHands>& p_W_goal,
+                        const std::array<bool, kNumHands>& hands);
+
+  // Postures evaluated by the last Search or DirectWayReaches (forward kinematics and
+  // collision checks), for cost.
   int evaluations() const { return evaluations_; }
 
  private:
@@ -77,6 +100,7 @@ class GoalPostureSearch {
   CollisionWorld world_;
   CollisionReport report_;
   PointJacobianBuffer J_;
+  AvoidRow J_y_;  // the closest pair's normal Jacobian (DirectWayReaches)
   JointVector q_work_, q_candidate_;
   // Per hand: the arm solutions found (arm joint values, in arm_joints_ order) and their cost.
   std::array<std::array<JointVector, kMaxStarts>, kNumHands> solutions_;
