@@ -1,5 +1,6 @@
 // The goal-posture search: what it returns reaches the goals within the limits with a clear
-// path, it is deterministic, it moves only the searched arms, and it says when it finds nothing.
+// path, it is deterministic, it moves only the searched arms, and it says when it finds nothing;
+// the direct way's rollout tells the goals the reactive step reaches from those it does not.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -126,6 +127,41 @@ TEST(GoalPosture, AGoalBeyondTheArmFindsNothing) {
   EXPECT_FALSE(search.Search(rest, p_W, {true, false}, q_goal));
   EXPECT_EQ(q_goal, rest);
   EXPECT_GT(search.evaluations(), 0);
+}
+
+// The direct way's rollout: what the reactive step reaches on its own needs no detour.
+TEST(GoalPosture, TheDirectWayReachesAGoalInFrontOfTheHand) {
+  const RobotModel& model = Humanoid();
+  GoalPostureSearch search(model, GoalPostureOptions{.clearance_m = kDb, .path_clearance_m = 0.04});
+  const JointVector rest = model.rest_configuration();
+  std::array<Vector3d, kNumHands> p_W = Tips(model, rest);
+  p_W[0] += Vector3d(0.10, 0.0, 0.20);  // forward and up, within the arm's 0.57 m
+  EXPECT_TRUE(search.DirectWayReaches(rest, p_W, {true, false}));
+  EXPECT_GT(search.evaluations(), 5) << "a 22 cm move is more than a few 2 cm steps";
+  EXPECT_TRUE(search.DirectWayReaches(rest, Tips(model, rest), {true, true})) << "already there";
+}
+
+TEST(GoalPosture, TheDirectWayDoesNotReachAGoalBeyondTheArm) {
+  const RobotModel& model = Humanoid();
+  GoalPostureSearch search(model, GoalPostureOptions{.clearance_m = kDb, .path_clearance_m = 0.04});
+  const JointVector rest = model.rest_configuration();
+  std::array<Vector3d, kNumHands> p_W = Tips(model, rest);
+  p_W[0] = Vector3d(1.5, -0.2, 1.0);
+  EXPECT_FALSE(search.DirectWayReaches(rest, p_W, {true, false}));
+}
+
+// Free seed 194 of `pointguard reach --seed 11`: straight at the right goal, behind the right
+// shoulder, the forearm comes to rest on the chest (ReachBenchmark.WithGoalPosturesTheForearm
+// OnTheChestGoesRound). The rollout sees it, and a searched posture goes round.
+TEST(GoalPosture, TheDirectWayToAGoalBehindTheShoulderStopsOnTheChest) {
+  const RobotModel& model = Humanoid();
+  GoalPostureSearch search(model, GoalPostureOptions{.clearance_m = kDb, .path_clearance_m = 0.04});
+  const JointVector rest = model.rest_configuration();
+  const std::array<Vector3d, kNumHands> p_W = {Vector3d(-0.21065916, -0.271932213, 0.966811603),
+                                               Vector3d(-0.0687916236, 0.439913436, 1.16335429)};
+  EXPECT_FALSE(search.DirectWayReaches(rest, p_W, {true, true}));
+  JointVector q_goal;
+  EXPECT_TRUE(search.Search(rest, p_W, {true, true}, q_goal));
 }
 
 }  // namespace
