@@ -26,40 +26,46 @@ const control::RobotModel& Model(const std::string& file) {
   return *models.back();
 }
 
-void BM_GoalPostureSearch(benchmark::State& state, const char* file, robot_sim::GoalSet set) {
-  const control::RobotModel& model = Model(file);
-  const robot_sim::ReachSetup setup(model, control::ControllerConfig::FromModel(model));
+// 32 of the reaching benchmark's goal pairs of one set, and a search sized for the model.
+struct Fixture {
+  Fixture(const char* file, robot_sim::GoalSet set)
+      : model(Model(file)),
+        config(control::ControllerConfig::FromModel(model)),
+        search(model, control::GoalPostureOptions{.clearance_m = config.d_b, .path_clearance_m = config.d_a}),
+        rest(model.rest_configuration()) {
+    const robot_sim::ReachSetup setup(model, config);
+    for (std::uint64_t seed = 11; seed < 11 + 32; ++seed) goals.push_back(setup.SampleGoal(set, seed));
+  }
+  const control::RobotModel& model;
+  const control::ControllerConfig config;
+  control::GoalPostureSearch search;
+  const control::JointVector rest;
   std::vector<robot_sim::ReachGoal> goals;
-  for (std::uint64_t seed = 11; seed < 11 + 32; ++seed) goals.push_back(setup.SampleGoal(set, seed));
-  const control::ControllerConfig config = control::ControllerConfig::FromModel(model);
-  control::GoalPostureSearch search(model, control::GoalPostureOptions{.clearance_m = config.d_b, .path_clearance_m = config.d_a});
-  const control::JointVector rest = model.rest_configuration();
+};
+
+void BM_GoalPostureSearch(benchmark::State& state, const char* file, robot_sim::GoalSet set) {
+  Fixture f(file, set);
   control::JointVector q_goal;
   size_t i = 0;
   std::int64_t found = 0, evaluations = 0;
   for (auto _ : state) {
-    found += search.Search(rest, goals[i].p_W, {true, true}, q_goal) ? 1 : 0;
-    evaluations += search.evaluations();
+    found += f.search.Search(f.rest, f.goals[i].p_W, {true, true}, q_goal) ? 1 : 0;
+    evaluations += f.search.evaluations();
     benchmark::DoNotOptimize(q_goal.data());
-    i = (i + 1) % goals.size();
+    i = (i + 1) % f.goals.size();
   }
   state.counters["found"] = benchmark::Counter(static_cast<double>(found), benchmark::Counter::kAvgIterations);
   state.counters["evaluations"] = benchmark::Counter(static_cast<double>(evaluations), benchmark::Counter::kAvgIterations);
 }
+
 void BM_DirectWayReaches(benchmark::State& state, const char* file, robot_sim::GoalSet set) {
-  const control::RobotModel& model = Model(file);
-  const robot_sim::ReachSetup setup(model, control::ControllerConfig::FromModel(model));
-  std::vector<robot_sim::ReachGoal> goals;
-  for (std::uint64_t seed = 11; seed < 11 + 32; ++seed) goals.push_back(setup.SampleGoal(set, seed));
-  const control::ControllerConfig config = control::ControllerConfig::FromModel(model);
-  control::GoalPostureSearch search(model, control::GoalPostureOptions{.clearance_m = config.d_b, .path_clearance_m = config.d_a});
-  const control::JointVector rest = model.rest_configuration();
+  Fixture f(file, set);
   size_t i = 0;
   std::int64_t reaches = 0, evaluations = 0;
   for (auto _ : state) {
-    reaches += search.DirectWayReaches(rest, goals[i].p_W, {true, true}) ? 1 : 0;
-    evaluations += search.evaluations();
-    i = (i + 1) % goals.size();
+    reaches += f.search.DirectWayReaches(f.rest, f.goals[i].p_W, {true, true}) ? 1 : 0;
+    evaluations += f.search.evaluations();
+    i = (i + 1) % f.goals.size();
   }
   state.counters["reaches"] = benchmark::Counter(static_cast<double>(reaches), benchmark::Counter::kAvgIterations);
   state.counters["evaluations"] = benchmark::Counter(static_cast<double>(evaluations), benchmark::Counter::kAvgIterations);
