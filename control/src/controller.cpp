@@ -290,6 +290,8 @@ void Controller::PlanPosturePath(const std::array<bool, kNumHands>& new_goal) {
   double longest = 0.0;  // rad or m, the largest joint move
   for (Eigen::Index j = 0; j < n_; ++j) longest = std::max(longest, std::abs(path_goal_[j] - path_start_[j]));
   path_duration_s_ = std::max(kMinPathDurationS, longest / config_.posture_path_speed);
+  path_point_ = result_.p_W_hand;
+  path_braking_ = false;
   path_time_s_ = 0.0;
   path_ticks_ = 0;
   path_lag_m_ = {};
@@ -303,11 +305,25 @@ void Controller::FollowPosturePath() {
   // The path waits for a hand that lags (held by a damper, or slower than the path): a path
   // that ran ahead would hand it a straight line through whatever held it. Every
   // kPathRecheckTicks the direct way is tried from here: once it gets there, the detour ends.
-  if (++path_ticks_ % kPathRecheckTicks == 0 && posture_search_.DirectWayReaches(q_, goal_, on_path_)) {
+  if (!path_braking_ && ++path_ticks_ % kPathRecheckTicks == 0) {
+    path_braking_ = posture_search_.DirectWayReaches(q_, goal_, on_path_);
+  }
+  if (path_braking_) {
+    // The hands brake onto their last path points (the line's bounded deceleration), then turn
+    // to their goals: turning at speed would jump the reference's velocity (joint accelerations
+    // of 400-600 rad/s^2 in the reaching benchmark).
+    bool slow = true;
+    for (size_t h = 0; h < kNumHands; ++h) {
+      if (!on_path_[h]) continue;
+      trajectory_[h].Start(result_.p_W_hand[h], path_point_[h]);
+      slow = slow && trajectory_[h].velocity().norm() <= kPathHandOverSpeed;
+    }
+    if (!slow) return;
     for (size_t h = 0; h < kNumHands; ++h) {
       if (on_path_[h]) trajectory_[h].Start(result_.p_W_hand[h], goal_[h]);
     }
     on_path_ = {};
+    path_braking_ = false;
     return;
   }
   const double lag = std::max(path_lag_m_[0], path_lag_m_[1]);
@@ -325,6 +341,7 @@ void Controller::FollowPosturePath() {
     const Vector3d p_ref =
         s < 1.0 ? path_kinematics_.PointInWorld(model_.points()[static_cast<size_t>(tip_point_[h])]) : goal_[h];
     trajectory_[h].Start(result_.p_W_hand[h], p_ref);
+    path_point_[h] = p_ref;
     path_lag_m_[h] = (result_.p_W_hand[h] - p_ref).norm();
     if (s >= 1.0) on_path_[h] = false;
   }

@@ -226,7 +226,10 @@ class Controller {
   static constexpr double kPathLagM = 0.15;    // m, a hand this far behind its path point stops it...
   static constexpr double kMinPathRate = 0.25;  // ...down to this fraction of its pace
   static constexpr int kPathRecheckTicks = 20;   // 0.1 s: how often a path tries the direct way
+  static constexpr double kPathHandOverSpeed = 0.05;  // m/s, a path's hands turn to their goals below it
   int path_ticks_ = 0;
+  bool path_braking_ = false;  // the direct way reaches: the hands brake before they turn to it
+  std::array<Eigen::Vector3d, kNumHands> path_point_;  // m, each hand's path point last tick
   std::array<double, kNumHands> path_lag_m_{};
   GoalPostureSearch posture_search_;
   KinematicsWorkspace path_kinematics_;
