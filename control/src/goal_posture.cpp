@@ -45,10 +45,15 @@ GoalPostureSearch::GoalPostureSearch(const RobotModel& model, const GoalPostureO
   }
 }
 
+Eigen::Vector3d GoalPostureSearch::SolveTip(const std::vector<int>& joints, const Eigen::Vector3d& rhs) const {
+  Eigen::Matrix3d JJt = options_.damping * options_.damping * Eigen::Matrix3d::Identity();
+  for (const int j : joints) JJt.noalias() += J_.col(j) * J_.col(j).transpose();
+  return JJt.ldlt().solve(rhs);
+}
+
 bool GoalPostureSearch::SolveArm(size_t h, const Eigen::Vector3d& p_W_goal) {
   const BodyPoint& tip = model_.points()[static_cast<size_t>(tip_point_[h])];
   const std::vector<int>& joints = arm_joints_[h];
-  const double lambda2 = options_.damping * options_.damping;
   for (int it = 0; it <= options_.iterations; ++it) {
     ForwardKinematics(model_, q_work_, ws_);
     ++evaluations_;
@@ -57,10 +62,8 @@ bool GoalPostureSearch::SolveArm(size_t h, const Eigen::Vector3d& p_W_goal) {
     if (e.norm() <= options_.tolerance_m) return true;
     if (it == options_.iterations) break;
     PointJacobian(model_, ws_, tip.link, p, J_);
-    // dq = J^T (J J^T + lambda^2 I)^-1 e over the arm joints (3 x 3 solve).
-    Eigen::Matrix3d JJt = lambda2 * Eigen::Matrix3d::Identity();
-    for (const int j : joints) JJt.noalias() += J_.col(j) * J_.col(j).transpose();
-    const Eigen::Vector3d y = JJt.ldlt().solve(e);
+    // dq = J^T (J J^T + lambda^2 I)^-1 e over the arm joints.
+    const Eigen::Vector3d y = SolveTip(joints, e);
     for (const int j : joints) {
       const Joint& joint = model_.joint(j);
       const double margin = options_.limit_margin * (joint.upper - joint.lower);
@@ -97,7 +100,6 @@ bool GoalPostureSearch::DirectWayReaches(const JointVector& q, const std::array<
                                          const std::array<bool, kNumHands>& hands) {
   evaluations_ = 0;
   if (tip_point_[0] < 0 || tip_point_[1] < 0) return false;
-  const double lambda2 = options_.damping * options_.damping;
   bool near_pair = false;  // the closest pair is within path_clearance_m, and J_y_ is its row
   double near_distance = 0.0;
   q_work_ = q;
@@ -114,9 +116,7 @@ bool GoalPostureSearch::DirectWayReaches(const JointVector& q, const std::array<
       arrived = false;
       if (error > options_.rollout_step_m) e *= options_.rollout_step_m / error;
       PointJacobian(model_, ws_, tip.link, p, J_);
-      Eigen::Matrix3d JJt = lambda2 * Eigen::Matrix3d::Identity();
-      for (const int j : arm_joints_[h]) JJt.noalias() += J_.col(j) * J_.col(j).transpose();
-      const Eigen::Vector3d y = JJt.ldlt().solve(e);
+      const Eigen::Vector3d y = SolveTip(arm_joints_[h], e);
       // The damper: J_y dq >= -rollout_damper (d - clearance_m), by moving dq along J_y.
       double closing = 0.0, g2 = 0.0;
       if (near_pair) {
@@ -156,13 +156,9 @@ bool GoalPostureSearch::DirectWayReaches(const JointVector& q, const std::array<
       const BodyPoint& tip = model_.points()[static_cast<size_t>(tip_point_[h])];
       PointJacobian(model_, ws_, tip.link, ws_.PointInWorld(tip), J_);
       const double scale = options_.rollout_push * (options_.path_clearance_m - pair.distance) / g2;
-      Eigen::Matrix3d JJt = lambda2 * Eigen::Matrix3d::Identity();
       Eigen::Vector3d Jz = Eigen::Vector3d::Zero();
-      for (const int j : arm_joints_[h]) {
-        JJt.noalias() += J_.col(j) * J_.col(j).transpose();
-        Jz.noalias() += J_.col(j) * (scale * J_y_[j]);
-      }
-      const Eigen::Vector3d y = JJt.ldlt().solve(Jz);
+      for (const int j : arm_joints_[h]) Jz.noalias() += J_.col(j) * (scale * J_y_[j]);
+      const Eigen::Vector3d y = SolveTip(arm_joints_[h], Jz);
       for (const int j : arm_joints_[h]) {
         const Joint& joint = model_.joint(j);
         q_work_[j] = std::clamp(q_work_[j] + scale * J_y_[j] - J_.col(j).dot(y), joint.lower, joint.upper);

@@ -49,7 +49,9 @@ TEST(NoAllocation, ControlStepAllocatesNothingAfterSetUp) {
   const std::vector<SegmentPair> gaze_pairs = {{model.SegmentIndex("r_hand"), gaze}};
   CollisionReport report(64), gaze_report(4);
   Eigen::Matrix3Xd J_right(3, n), J_left(3, n);
-  Eigen::MatrixXd J_near(64, static_cast<Eigen::Index>(model.avoidance_joints().size()));
+  // Zeroed: the rows past report.near() are summed into the checksum too (uninitialised, they
+  // made it NaN whenever the heap held one there).
+  Eigen::MatrixXd J_near = Eigen::MatrixXd::Zero(64, static_cast<Eigen::Index>(model.avoidance_joints().size()));
   const BodyPoint& right_tip = model.points()[static_cast<size_t>(model.PointIndex("r_hand_tip"))];
   const BodyPoint& left_tip = model.points()[static_cast<size_t>(model.PointIndex("l_hand_tip"))];
   const BodyPoint& camera = model.points()[static_cast<size_t>(model.PointIndex("camera"))];

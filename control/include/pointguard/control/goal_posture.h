@@ -85,6 +85,8 @@ class GoalPostureSearch {
 
  private:
   static constexpr int kMaxStarts = 16;
+  // (J J^T + damping^2 I)^-1 rhs, J_ restricted to `joints` (a 3 x 3 solve).
+  Eigen::Vector3d SolveTip(const std::vector<int>& joints, const Eigen::Vector3d& rhs) const;
   // One arm's damped least squares from q_arm (arm joints of `hand` in q_work_).
   bool SolveArm(size_t h, const Eigen::Vector3d& p_W_goal);
   double Clearance(const JointVector& q);  // m, the closest checked pair at q
