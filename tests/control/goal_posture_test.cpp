@@ -151,8 +151,9 @@ TEST(GoalPosture, TheDirectWayDoesNotReachAGoalBeyondTheArm) {
 }
 
 // Free seed 194 of `pointguard reach --seed 11`: straight at the right goal, behind the right
-// shoulder, the forearm comes to rest on the chest (ReachBenchmark.WithGoalPosturesTheForearm
-// OnTheChestGoesRound). The rollout sees it, and a searched posture goes round.
+// shoulder, the forearm comes to rest on the chest (as in
+// ReachBenchmark.WithGoalPosturesTheForearmOnTheChestGoesRound). The rollout sees it, and a
+// searched posture goes round.
 TEST(GoalPosture, TheDirectWayToAGoalBehindTheShoulderStopsOnTheChest) {
   const RobotModel& model = Humanoid();
   GoalPostureSearch search(model, GoalPostureOptions{.clearance_m = kDb, .path_clearance_m = 0.04});
