@@ -5,9 +5,10 @@
 #     ctest fuzz.<name>.smoke runs each for POINTGUARD_FUZZ_SMOKE_SECONDS on a scratch copy of
 #     its corpus, after replaying its regressions.
 #   otherwise (gcc, `make test`): the same entry points under replay_main.cpp; ctest
-#     fuzz.<name>.replay runs every seed and regression once, then mutants of them for
-#     POINTGUARD_FUZZ_SMOKE_SECONDS (no coverage guidance, no sanitizer: crashes and hangs).
-set(POINTGUARD_FUZZ_SMOKE_SECONDS 10 CACHE STRING "seconds of fuzzing per target in the ctest smoke run")
+#     fuzz.<name>.replay runs every seed and regression once, then MUTANTS mutants of them (no
+#     coverage guidance, no sanitizer: crashes and hangs). A count, not a time, so every machine
+#     runs the same inputs; each target's count is about 3 s of it on the 2-core machine.
+set(POINTGUARD_FUZZ_SMOKE_SECONDS 10 CACHE STRING "seconds of libFuzzer per target in the ctest smoke run")
 
 # The gcc build's driver is the same for every target: compiled once, linked into each.
 if(NOT POINTGUARD_FUZZ)
@@ -15,9 +16,9 @@ if(NOT POINTGUARD_FUZZ)
   target_link_libraries(pointguard_fuzz_replay_main PRIVATE pointguard::warnings)
 endif()
 
-# pointguard_add_fuzz(NAME LIBS ...)
+# pointguard_add_fuzz(NAME MUTANTS N LIBS ...)
 function(pointguard_add_fuzz name)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "MUTANTS" "LIBS" ${ARGN})
   set(target fuzz_${name})
   if(POINTGUARD_FUZZ)
     add_executable(${target} ${name}_fuzz.cpp)
@@ -43,26 +44,26 @@ function(pointguard_add_fuzz name)
                      ${POINTGUARD_FUZZ_SMOKE_SECONDS})
     set_tests_properties(fuzz.${name}.smoke PROPERTIES LABELS fuzz TIMEOUT 300)
   elseif(EXISTS ${corpus})  # the DDS seeds come from fuzz_write_dds_seeds (below)
-    add_test(NAME fuzz.${name}.replay COMMAND ${target} --mutate-seconds ${POINTGUARD_FUZZ_SMOKE_SECONDS} ${replayed})
+    add_test(NAME fuzz.${name}.replay COMMAND ${target} --mutants ${ARG_MUTANTS} ${replayed})
     set_tests_properties(fuzz.${name}.replay PROPERTIES LABELS fuzz TIMEOUT 300 ENVIRONMENT "${POINTGUARD_TEST_ENV}")
   endif()
 endfunction()
 
-pointguard_add_fuzz(png_decode LIBS pointguard::datasets)
-pointguard_add_fuzz(cam_csv LIBS pointguard::datasets)
-pointguard_add_fuzz(targets_yaml LIBS pointguard::datasets)
-pointguard_add_fuzz(truth_csv LIBS pointguard::datasets)
-pointguard_add_fuzz(calibration_yaml LIBS pointguard::calibration)
-pointguard_add_fuzz(run_config LIBS pointguard::app)
-pointguard_add_fuzz(scenario LIBS pointguard::robot_sim)
-pointguard_add_fuzz(robot_model LIBS pointguard::robot_sim)
-pointguard_add_fuzz(robot_file LIBS pointguard::robot_model)
-pointguard_add_fuzz(srdf LIBS pointguard::robot_model)
-pointguard_add_fuzz(mesh LIBS pointguard::robot_model)
-pointguard_add_fuzz(urdf_import LIBS pointguard::robot_model)
-pointguard_add_fuzz(dds_targets LIBS pointguard::app)
-pointguard_add_fuzz(dds_command LIBS pointguard::app)
-pointguard_add_fuzz(dds_joint_state LIBS pointguard::app)
+pointguard_add_fuzz(png_decode MUTANTS 1000000 LIBS pointguard::datasets)
+pointguard_add_fuzz(cam_csv MUTANTS 15000 LIBS pointguard::datasets)
+pointguard_add_fuzz(targets_yaml MUTANTS 100000 LIBS pointguard::datasets)
+pointguard_add_fuzz(truth_csv MUTANTS 12000 LIBS pointguard::datasets)
+pointguard_add_fuzz(calibration_yaml MUTANTS 40000 LIBS pointguard::calibration)
+pointguard_add_fuzz(run_config MUTANTS 150000 LIBS pointguard::app)
+pointguard_add_fuzz(scenario MUTANTS 50000 LIBS pointguard::robot_sim)
+pointguard_add_fuzz(robot_model MUTANTS 3000 LIBS pointguard::robot_sim)
+pointguard_add_fuzz(robot_file MUTANTS 25000 LIBS pointguard::robot_model)
+pointguard_add_fuzz(srdf MUTANTS 120000 LIBS pointguard::robot_model)
+pointguard_add_fuzz(mesh MUTANTS 1500 LIBS pointguard::robot_model)
+pointguard_add_fuzz(urdf_import MUTANTS 2500 LIBS pointguard::robot_model)
+pointguard_add_fuzz(dds_targets MUTANTS 400000 LIBS pointguard::app)
+pointguard_add_fuzz(dds_command MUTANTS 350000 LIBS pointguard::app)
+pointguard_add_fuzz(dds_joint_state MUTANTS 350000 LIBS pointguard::app)
 
 # The DDS targets' seeds are written by this program (run once by hand; the seeds are committed).
 if(NOT POINTGUARD_FUZZ)

@@ -1,9 +1,10 @@
 // Without libFuzzer (gcc builds): runs the fuzz entry point once on every file named on the
 // command line or inside the directories named, so `make test` replays the seed corpora and
-// every crash regression. With --mutate-seconds S, it then runs mutants of those inputs (bit
-// flips, random bytes, insertions, erasures, copies, truncations; a fixed random seed, so a
-// failure repeats) for S seconds or --mutate-max of them: `make test`'s fuzz smoke, which has
-// no coverage guidance and no sanitizer, so it finds crashes, aborts and hangs only.
+// every crash regression. With --mutants N it then runs N mutants of those inputs (bit flips,
+// random bytes, insertions, erasures, copies, truncations; random seed 1), the same N on every
+// machine, so a failure repeats; --mutate-seconds S stops after S seconds instead, or first.
+// This is `make test`'s fuzz smoke: no coverage guidance and no sanitizer, so it finds crashes,
+// aborts and hangs only.
 #include <algorithm>
 #include <chrono>
 #include <cstddef>
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -64,17 +66,20 @@ Bytes Mutate(const Bytes& input, std::mt19937_64& random) {
 
 int main(int argc, char** argv) {
   if (LLVMFuzzerInitialize) LLVMFuzzerInitialize(&argc, &argv);
-  double mutate_seconds = 0.0;
-  long mutate_max = 1000000;
+  double mutate_seconds = std::numeric_limits<double>::infinity();
+  long mutants_wanted = -1;  // unbounded unless --mutants
+  bool mutate = false;
   std::vector<std::filesystem::path> files;
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
     if (flag == "--mutate-seconds" && i + 1 < argc) {
       mutate_seconds = std::stod(argv[++i]);
+      mutate = true;
       continue;
     }
-    if (flag == "--mutate-max" && i + 1 < argc) {
-      mutate_max = std::stol(argv[++i]);
+    if (flag == "--mutants" && i + 1 < argc) {
+      mutants_wanted = std::stol(argv[++i]);
+      mutate = true;
       continue;
     }
     const std::filesystem::path arg = argv[i];
@@ -98,11 +103,11 @@ int main(int argc, char** argv) {
   }
   std::printf("replayed %zu inputs\n", files.size());
   if (files.empty()) return 1;
-  if (mutate_seconds > 0.0) {
+  if (mutate) {
     std::mt19937_64 random(1);
     const auto start = std::chrono::steady_clock::now();
     long mutants = 0;
-    while (mutants < mutate_max &&
+    while ((mutants_wanted < 0 || mutants < mutants_wanted) &&
            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < mutate_seconds) {
       const Bytes mutant = Mutate(inputs[static_cast<std::size_t>(random() % inputs.size())], random);
       const auto before = std::chrono::steady_clock::now();
