@@ -204,4 +204,22 @@ SignedDistance PrimitiveDistance(const Primitive& A, const Primitive& B) {
                                  : CapsuleCapsuleDistance(A.AsCapsule(), B.AsCapsule());
 }
 
+Eigen::Matrix3d RotationFromZ(const Vector3d& axis) {
+  const double length = axis.norm();
+  if (!(length > 0.0)) return Eigen::Matrix3d::Identity();
+  Vector3d u = axis / length;
+  // Rodrigues from z to u: R = I + K + K^2 / (1 + u_z), K the cross-product matrix of z x u.
+  // For the lower hemisphere, flip u into the upper one first (a half turn about x), so that
+  // 1 + u_z never cancels.
+  const bool lower = u.z() < 0.0;
+  if (lower) u = Vector3d(u.x(), -u.y(), -u.z());
+  Eigen::Matrix3d K;
+  K << 0.0, 0.0, u.x(),  //
+      0.0, 0.0, u.y(),   //
+      -u.x(), -u.y(), 0.0;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity() + K + (K * K) / (1.0 + u.z());
+  if (lower) R = Vector3d(1.0, -1.0, -1.0).asDiagonal() * R;
+  return R;
+}
+
 }  // namespace pointguard::control

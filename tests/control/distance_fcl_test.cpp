@@ -24,10 +24,7 @@ using Eigen::Vector3d;
 fcl::Transform3d CapsuleFrame(const Capsule& c) {
   fcl::Transform3d X = fcl::Transform3d::Identity();
   X.translation() = 0.5 * (c.a + c.b);
-  const Vector3d axis = c.b - c.a;
-  if (axis.norm() > 0.0) {
-    X.linear() = Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), axis).toRotationMatrix();
-  }
+  X.linear() = RotationFromZ(c.b - c.a);
   return X;
 }
 

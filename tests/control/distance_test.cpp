@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 namespace pointguard::control {
 namespace {
@@ -198,6 +199,25 @@ TEST(Distance, PrimitiveDistanceDispatchesOnKinds) {
             CapsuleSphereDistance(c, s).distance);
   EXPECT_EQ(PrimitiveDistance(Primitive::MakeSphere(s), Primitive::MakeSphere(s)).distance, -0.2);
   EXPECT_EQ(PrimitiveDistance(Primitive::MakeCapsule(c), Primitive::MakeCapsule(c)).distance, -0.4);
+}
+
+// Every direction, the poles, the equator and the directions beside -z included: a proper
+// rotation (R^T R = I, det R = 1) that takes z onto the axis.
+TEST(RotationFromZ, IsAProperRotationTakingZOntoEveryAxis) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal;
+  std::vector<Vector3d> axes = {Vector3d::UnitZ(), -Vector3d::UnitZ(), Vector3d::UnitX(), -Vector3d::UnitY(),
+                                Vector3d(1e-9, 0.0, -1.0), Vector3d(0.0, -1e-12, -1.0), Vector3d(1.0, 1.0, -1e-15),
+                                3.0 * Vector3d(0.2, -0.4, 0.9)};
+  for (int i = 0; i < 1000; ++i) axes.emplace_back(normal(rng), normal(rng), normal(rng));
+  for (const Vector3d& axis : axes) {
+    const Eigen::Matrix3d R = RotationFromZ(axis);
+    EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 1e-14) << axis.transpose();
+    EXPECT_NEAR(R.determinant(), 1.0, 1e-14) << axis.transpose();
+    EXPECT_LT((R.col(2) - axis.normalized()).norm(), 1e-15 * 4) << axis.transpose();
+  }
+  EXPECT_EQ(RotationFromZ(Vector3d::Zero()), Eigen::Matrix3d::Identity());
+  EXPECT_EQ(RotationFromZ(Vector3d::UnitZ()), Eigen::Matrix3d::Identity());
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "pointguard/app/dds/endpoints.h"
 #include "pointguard/app/dds/latest_sample.h"
 #include "pointguard/app/dds/topics.h"
+#include "pointguard/control/distance.h"
 #include "std_msgs/msg/String.h"
 #include "tf2_msgs/msg/TFMessage.h"
 #include "visualization_msgs/msg/MarkerArray.h"
@@ -222,7 +223,7 @@ struct VisualizationPublisher::Impl {
       }
       MarkerSlot& body = Add(ns, world_frame, id, visualization_msgs_msg_dds__Marker_Constants_CYLINDER);
       body.position = 0.5 * (p.a + p.b);
-      body.orientation = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis);  // cylinders run along z
+      body.orientation = Eigen::Quaterniond(control::RotationFromZ(axis));  // cylinders run along z
       body.scale = {2 * p.radius, 2 * p.radius, axis.norm()};
       body.color = color;
       MarkerSlot& ends = Add(ns, world_frame, id + 1, visualization_msgs_msg_dds__Marker_Constants_SPHERE_LIST);

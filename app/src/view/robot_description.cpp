@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "pointguard/app/record/log_row.h"
+#include "pointguard/control/distance.h"
 #include "pointguard/robot_sim/head_rig.h"
 
 namespace pointguard::app::view {
@@ -56,7 +57,7 @@ void Primitive(std::ostringstream& out, const control::Primitive& p, const char*
   Shape(out, X, sphere, material);
   // URDF cylinders run along their z axis, centred on their origin.
   X.translation() = 0.5 * (p.a + p.b);
-  X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
+  X.linear() = control::RotationFromZ(axis);
   Shape(out, X, "<cylinder radius=\"" + Number(p.radius) + "\" length=\"" + Number(axis.norm()) + "\"/>", material);
 }
 

@@ -65,6 +65,12 @@ struct Primitive {
 // Dispatches on the two kinds; same invariant as above.
 SignedDistance PrimitiveDistance(const Primitive& A, const Primitive& B);
 
+// A rotation taking +z onto the direction of `axis`: the frame of a capsule or cylinder in
+// the convention of URDF, FCL and RViz markers, whose cylinders run along z. Exact for every
+// direction; the identity for a zero axis. Which of the rotations about the axis it returns
+// is unspecified (a cylinder does not show it).
+Eigen::Matrix3d RotationFromZ(const Eigen::Vector3d& axis);
+
 // The closest points of segments [a1, b1] and [a2, b2]: c1 = a1 + s (b1 - a1),
 // c2 = a2 + t (b2 - a2), s, t in [0, 1]. For parallel segments whose projections overlap,
 // (s, t) is the midpoint of the overlap, so the result is symmetric in the two segments.
