@@ -48,39 +48,7 @@ class SelectivelyDampedInverse {
   // Factorises J (Rows x n) with the joint mobilities w_inv (n, >= 0). epsilon: singular
   // value below which damping starts (same unit as J); max_damping: the damping reached at
   // sigma = 0. Allocation-free, never fails: every output is finite for finite input.
-  void Compute(const Jacobian& J, const JointVector& w_inv, double epsilon, double max_damping) {
-    WinvJt_.noalias() = w_inv.asDiagonal() * J.transpose();
-    Matrix A;
-    A.noalias() = J * WinvJt_;
-    const double eps2 = epsilon * epsilon;
-    const double max2 = max_damping * max_damping;
-    // J# = W^-1 J^T (A + D)^-1, D = sum of mu^2 v v^T over A's eigen-directions v with
-    // sigma^2 < eps^2. A task of two hands and a gaze has one or two such directions at most
-    // postures, so they are found alone (FindDampedDirections) and A + D is factorised by
-    // Cholesky; a full eigendecomposition costs several times more, and is the fallback.
-    Matrix damped = A;
-    if (FindDampedDirections(A, eps2, max2, damped)) {
-      llt_.compute(damped + kFloor * Matrix::Identity());
-      cholesky_ = true;
-      return;
-    }
-    cholesky_ = false;
-    solver_.compute(A);
-    const auto& s = solver_.eigenvalues();  // sigma^2, ascending
-    TaskVector inv;
-    num_damped_ = 0;
-    for (int i = 0; i < Rows; ++i) {
-      const double sigma2 = std::max(0.0, s[i]);
-      double mu2 = 0.0;
-      if (sigma2 < eps2) {
-        mu2 = max2 * (1.0 - sigma2 / eps2);
-        ++num_damped_;
-      }
-      inv[i] = 1.0 / (sigma2 + mu2 + kFloor);
-    }
-    const auto& V = solver_.eigenvectors();
-    inverse_.noalias() = V * inv.asDiagonal() * V.transpose();
-  }
+  void Compute(const Jacobian& J, const JointVector& w_inv, double epsilon, double max_damping);
 
   // x = J# y.
   template <typename Out>
@@ -108,52 +76,7 @@ class SelectivelyDampedInverse {
   // from the smallest up: inverse iteration gives the smallest eigenpair of M, which is then
   // lifted out of the way (M += trace v v^T) until M - eps2 I is positive definite (Cholesky
   // succeeds: nothing below eps2 is left). False when an iteration does not converge.
-  bool FindDampedDirections(const Matrix& A, double eps2, double max2, Matrix& damped) {
-    num_damped_ = 0;
-    const double scale = A.trace() + eps2;  // above every eigenvalue of A
-    Matrix M = A;
-    for (int found = 0; found < Rows; ++found) {
-      llt_.compute(M - eps2 * Matrix::Identity());
-      if (llt_.info() == Eigen::Success) return true;
-      // Any start works: one orthogonal to the smallest direction converges to another, which
-      // is lifted in turn, and the smallest is found in a later round. The last call's
-      // direction (the 200 Hz step's J barely moves between calls) is the start, and its
-      // Rayleigh quotient (never below the smallest eigenvalue) the shift: just under it, M -
-      // shift I is still positive definite at nearly every call and the iteration converges in
-      // about three steps instead of seven (at the shift near 0 of a cold start, eleven).
-      TaskVector x = TaskVector::LinSpaced(1.0, 2.0).normalized();
-      bool factorised = false;
-      if (found < num_warm_) {
-        x = warm_.col(found);
-        const double rho_warm = x.dot(M.lazyProduct(x));
-        llt_.compute(M - (kWarmShift * rho_warm) * Matrix::Identity());
-        factorised = llt_.info() == Eigen::Success;
-      }
-      if (!factorised) {
-        llt_.compute(M + kShift * scale * Matrix::Identity());
-        if (llt_.info() != Eigen::Success) return false;
-      }
-      double rho = 0.0;
-      bool converged = false;
-      for (int iteration = 0; iteration < kMaxIterations && !converged; ++iteration) {
-        SolveInPlace(llt_.matrixLLT(), x);
-        x.normalize();
-        const TaskVector Mx = M.lazyProduct(x);
-        rho = x.dot(Mx);
-        converged = (Mx - rho * x).norm() <= kTolerance * scale;
-      }
-      if (!converged) return false;
-      warm_.col(found) = x;
-      num_warm_ = std::max(num_warm_, found + 1);
-      const double sigma2 = std::max(0.0, rho);
-      if (sigma2 < eps2) {
-        damped.noalias() += (max2 * (1.0 - sigma2 / eps2)) * x * x.transpose();
-        ++num_damped_;
-      }
-      M.noalias() += scale * x * x.transpose();
-    }
-    return true;
-  }
+  bool FindDampedDirections(const Matrix& A, double eps2, double max2, Matrix& damped);
 
   // x = (L L^T)^-1 x with L the lower triangle of `llt` (Eigen's own solve is not inlined, and
   // the iteration above is mostly this).
@@ -179,6 +102,96 @@ class SelectivelyDampedInverse {
   bool cholesky_ = false;
   int num_damped_ = 0;
 };
+
+template <int Rows>
+void SelectivelyDampedInverse<Rows>::Compute(const Jacobian& J, const JointVector& w_inv, double epsilon,
+                                             double max_damping) {
+  WinvJt_.noalias() = w_inv.asDiagonal() * J.transpose();
+  Matrix A;
+  A.noalias() = J * WinvJt_;
+  const double eps2 = epsilon * epsilon;
+  const double max2 = max_damping * max_damping;
+  // J# = W^-1 J^T (A + D)^-1, D = sum of mu^2 v v^T over A's eigen-directions v with
+  // sigma^2 < eps^2. A task of two hands and a gaze has one or two such directions at most
+  // postures, so they are found alone (FindDampedDirections) and A + D is factorised by
+  // Cholesky; a full eigendecomposition costs several times more, and is the fallback.
+  Matrix damped = A;
+  if (FindDampedDirections(A, eps2, max2, damped)) {
+    llt_.compute(damped + kFloor * Matrix::Identity());
+    cholesky_ = true;
+    return;
+  }
+  cholesky_ = false;
+  solver_.compute(A);
+  const auto& s = solver_.eigenvalues();  // sigma^2, ascending
+  TaskVector inv;
+  num_damped_ = 0;
+  for (int i = 0; i < Rows; ++i) {
+    const double sigma2 = std::max(0.0, s[i]);
+    double mu2 = 0.0;
+    if (sigma2 < eps2) {
+      mu2 = max2 * (1.0 - sigma2 / eps2);
+      ++num_damped_;
+    }
+    inv[i] = 1.0 / (sigma2 + mu2 + kFloor);
+  }
+  const auto& V = solver_.eigenvectors();
+  inverse_.noalias() = V * inv.asDiagonal() * V.transpose();
+}
+
+template <int Rows>
+bool SelectivelyDampedInverse<Rows>::FindDampedDirections(const Matrix& A, double eps2, double max2,
+                                                          Matrix& damped) {
+  num_damped_ = 0;
+  const double scale = A.trace() + eps2;  // above every eigenvalue of A
+  Matrix M = A;
+  for (int found = 0; found < Rows; ++found) {
+    llt_.compute(M - eps2 * Matrix::Identity());
+    if (llt_.info() == Eigen::Success) return true;
+    // Any start works: one orthogonal to the smallest direction converges to another, which
+    // is lifted in turn, and the smallest is found in a later round. The last call's
+    // direction (the 200 Hz step's J barely moves between calls) is the start, and its
+    // Rayleigh quotient (never below the smallest eigenvalue) the shift: just under it, M -
+    // shift I is still positive definite at nearly every call and the iteration converges in
+    // about three steps instead of seven (at the shift near 0 of a cold start, eleven).
+    TaskVector x = TaskVector::LinSpaced(1.0, 2.0).normalized();
+    bool factorised = false;
+    if (found < num_warm_) {
+      x = warm_.col(found);
+      const double rho_warm = x.dot(M.lazyProduct(x));
+      llt_.compute(M - (kWarmShift * rho_warm) * Matrix::Identity());
+      factorised = llt_.info() == Eigen::Success;
+    }
+    if (!factorised) {
+      llt_.compute(M + kShift * scale * Matrix::Identity());
+      if (llt_.info() != Eigen::Success) return false;
+    }
+    double rho = 0.0;
+    bool converged = false;
+    for (int iteration = 0; iteration < kMaxIterations && !converged; ++iteration) {
+      SolveInPlace(llt_.matrixLLT(), x);
+      x.normalize();
+      const TaskVector Mx = M.lazyProduct(x);
+      rho = x.dot(Mx);
+      converged = (Mx - rho * x).norm() <= kTolerance * scale;
+    }
+    if (!converged) return false;
+    warm_.col(found) = x;
+    num_warm_ = std::max(num_warm_, found + 1);
+    const double sigma2 = std::max(0.0, rho);
+    if (sigma2 < eps2) {
+      damped.noalias() += (max2 * (1.0 - sigma2 / eps2)) * x * x.transpose();
+      ++num_damped_;
+    }
+    M.noalias() += scale * x * x.transpose();
+  }
+  return true;
+}
+
+// The two task spaces' inverses are compiled once, in pseudo_inverse.cpp: their
+// eigendecomposition fallback is seconds of compile time in every file that would instantiate it.
+extern template class SelectivelyDampedInverse<6>;
+extern template class SelectivelyDampedInverse<8>;
 
 // J# of m <= kMaxAvoidRows rows with per-row weights w in (0, 1]: D = diag(mu^2 / w).
 class RowDampedInverse {
