@@ -7,14 +7,14 @@
 
 namespace pointguard::app {
 namespace {
-std::vector<CommandSpec>& Registry() {
+std::vector<CommandSpec>& CommandRegistry() {
   static std::vector<CommandSpec> registry;  // function-local: safe across static initialisers
   return registry;
 }
 }  // namespace
 
 bool RegisterCommand(std::string name, std::string summary, CommandSetup setup) {
-  auto& registry = Registry();
+  auto& registry = CommandRegistry();
   const auto same_name = [&](const CommandSpec& spec) { return spec.name == name; };
   if (std::any_of(registry.begin(), registry.end(), same_name)) {
     throw std::logic_error("pointguard: subcommand '" + name + "' registered twice");
@@ -25,7 +25,7 @@ bool RegisterCommand(std::string name, std::string summary, CommandSetup setup) 
   return true;
 }
 
-const std::vector<CommandSpec>& RegisteredCommands() { return Registry(); }
+const std::vector<CommandSpec>& RegisteredCommands() { return CommandRegistry(); }
 
 CLI::Validator Seconds(double max_s) {
   const std::string range = "(0, " + CLI::detail::to_string(max_s) + "]";

@@ -41,15 +41,15 @@ nlohmann::json Mean(double sum, std::int64_t n) { return n > 0 ? nlohmann::json(
 
 // {right: {median, p95, ticks}, left: ...} in degrees; null quantiles without samples.
 nlohmann::json PointingJson(const std::array<BinnedQuantiles, kNumHands>& urad) {
-  nlohmann::json json = nlohmann::json::object();
+  nlohmann::json pointing = nlohmann::json::object();
   for (std::size_t h = 0; h < kNumHands; ++h) {
     const auto deg = [&](double q) {
       return urad[h].count() > 0 ? nlohmann::json(static_cast<double>(urad[h].Quantile(q)) / ClosedLoopMetrics::kUradPerRad * 180.0 / std::numbers::pi)
                                  : nlohmann::json(nullptr);
     };
-    json[control::HandName(control::kHands[h])] = {{"median", deg(0.5)}, {"p95", deg(0.95)}, {"ticks", urad[h].count()}};
+    pointing[control::HandName(control::kHands[h])] = {{"median", deg(0.5)}, {"p95", deg(0.95)}, {"ticks", urad[h].count()}};
   }
-  return json;
+  return pointing;
 }
 
 }  // namespace

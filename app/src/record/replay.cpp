@@ -14,7 +14,7 @@
 namespace pointguard::app {
 namespace {
 
-std::map<std::string, ReplayRunner>& Registry() {
+std::map<std::string, ReplayRunner>& ReplayRegistry() {
   static std::map<std::string, ReplayRunner> registry;  // safe across static initialisers
   return registry;
 }
@@ -43,8 +43,8 @@ std::string ReRun(const ReplayOptions& options) {
     throw std::runtime_error(summary_path + ": run.kind: missing (no \"run\": {\"kind\": ...} block)" + what);
   }
   const std::string kind = (*run)["kind"].get<std::string>();
-  const auto it = Registry().find(kind);
-  if (it == Registry().end()) {
+  const auto it = ReplayRegistry().find(kind);
+  if (it == ReplayRegistry().end()) {
     throw std::runtime_error(summary_path + ": run.kind: '" + kind +
                              "' cannot be replayed (replayable kinds: " + KnownKinds() +
                              "); use --against LOG to compare two logs");
@@ -63,7 +63,7 @@ std::string ReRun(const ReplayOptions& options) {
 }  // namespace
 
 bool RegisterReplayKind(std::string kind, ReplayRunner runner) {
-  if (!Registry().emplace(kind, std::move(runner)).second) {
+  if (!ReplayRegistry().emplace(kind, std::move(runner)).second) {
     throw std::logic_error("pointguard: replay kind '" + kind + "' registered twice");
   }
   return true;
@@ -71,7 +71,7 @@ bool RegisterReplayKind(std::string kind, ReplayRunner runner) {
 
 std::vector<std::string> ReplayKinds() {
   std::vector<std::string> kinds;
-  for (const auto& [kind, runner] : Registry()) kinds.push_back(kind);
+  for (const auto& [kind, runner] : ReplayRegistry()) kinds.push_back(kind);
   return kinds;
 }
 
