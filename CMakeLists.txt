@@ -59,29 +59,70 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(libdeflate REQUIRED IMPORTED_TARGET libdeflate)  # datasets/: the PNG fast path
 
 # Precompiled headers: most translation units parse the same third-party headers (Eigen, OpenCV,
-# nlohmann/json, GoogleTest), which is about half of their compile time. Each target with several
-# sources precompiles the standard set below plus what it names, once. OFF builds every file
-# from its own includes alone (the way to check that a file includes what it uses).
+# nlohmann/json, GoogleTest), which is about half of their compile time. Each target that
+# compiles more than two translation units precompiles the standard set below plus what it
+# names, once. A target in one unity batch does not: building the PCH and reading its 170 MB
+# back costs more than the parse it saves (perception_tests: 10 + 25 s with it, 25 s without).
+# OFF builds every file from its own includes alone (the way to check that a file includes
+# what it uses).
 option(POINTGUARD_PCH "Precompile the common third-party headers per target" ON)
 set(POINTGUARD_PCH_STD <algorithm> <array> <filesystem> <functional> <memory> <optional> <span>
     <sstream> <stdexcept> <string> <string_view> <vector>)
-# pointguard_precompile_headers(TARGET <header> ...)
+# pointguard_precompile_headers(TARGET <header> ...): decided at the end of the directory, once
+# the target's sources and unity properties are all set.
 function(pointguard_precompile_headers target)
   if(POINTGUARD_PCH)
-    target_precompile_headers(${target} PRIVATE ${POINTGUARD_PCH_STD} ${ARGN})
+    set(headers "")
+    foreach(header IN LISTS POINTGUARD_PCH_STD ARGN)
+      string(APPEND headers " [[${header}]]")
+    endforeach()
+    cmake_language(EVAL CODE "cmake_language(DEFER CALL pointguard_precompile_headers_now [[${target}]]${headers})")
   endif()
+endfunction()
+function(pointguard_precompile_headers_now target)
+  pointguard_translation_units(${target} units)
+  if(units GREATER 2)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
+# pointguard_translation_units(TARGET OUT): how many C++ translation units TARGET compiles, its
+# unity batches counted once each.
+function(pointguard_translation_units target out)
+  get_target_property(sources ${target} SOURCES)
+  get_target_property(unity ${target} UNITY_BUILD)
+  get_target_property(batch_size ${target} UNITY_BUILD_BATCH_SIZE)
+  set(batched 0)
+  set(units 0)
+  foreach(source IN LISTS sources)
+    if(NOT source MATCHES "\\.(cc|cpp|cxx)$")
+      continue()
+    endif()
+    get_source_file_property(alone ${source} SKIP_UNITY_BUILD_INCLUSION)
+    if(unity AND NOT alone)
+      math(EXPR batched "${batched} + 1")
+    else()
+      math(EXPR units "${units} + 1")
+    endif()
+  endforeach()
+  if(batched GREATER 0 AND batch_size GREATER 0)
+    math(EXPR units "${units} + (${batched} + ${batch_size} - 1) / ${batch_size}")
+  elseif(batched GREATER 0)
+    math(EXPR units "${units} + 1")
+  endif()
+  set(${out} ${units} PARENT_SCOPE)
 endfunction()
 
 # Unity batches: each test file and each command instantiates the same Eigen, GoogleTest,
 # nlohmann/json and CLI11 templates again, which a PCH does not save (two thirds of their
-# compile time is template instantiation). Compiling them eight to a translation unit does it
-# once per batch. Files in one batch share a TU, so their file-local names must differ.
+# compile time is template instantiation). Compiling a target's files as one translation unit
+# (batch size 0) does it once per target. Files in one batch share a TU, so their file-local
+# names must differ. A smaller batch size rebuilds less after an edit and more from scratch.
 # So are the libraries of calibration/, datasets/, perception/, robot_sim/ (and its model/) and
 # app/; control/ compiles file by file, so that its benchmarks keep measuring the code
 # generation they always did.
 # OFF compiles every file on its own (the way to check that a file includes what it uses).
 option(POINTGUARD_UNITY "Compile the test suites, the libraries but control/ and runtime/, and the command-line tool in unity batches" ON)
-set(POINTGUARD_UNITY_BATCH_SIZE 8 CACHE STRING "source files per unity batch")
+set(POINTGUARD_UNITY_BATCH_SIZE 0 CACHE STRING "source files per unity batch (0: all of a target's)")
 # pointguard_unity_build(TARGET): batches TARGET's sources when POINTGUARD_UNITY is on.
 function(pointguard_unity_build target)
   if(POINTGUARD_UNITY)

@@ -14,7 +14,8 @@ set(POINTGUARD_TEST_ENV
 #                     [PCH <header> ...])
 # One ctest entry per TEST(); binaries land in build/bin/tests. ALLOCATION_COUNTER compiles in
 # support/allocation_counter.cpp (it interposes malloc for the whole binary). GoogleTest is
-# precompiled with the standard set, and the PCH headers (e.g. <Eigen/Core>) with them.
+# precompiled with the standard set, and the PCH headers (e.g. <Eigen/Core>) with them, when the
+# suite compiles more than two translation units.
 function(pointguard_add_gtest name)
   cmake_parse_arguments(ARG "ALLOCATION_COUNTER" "" "SOURCES;LIBS;LABELS;PCH" ${ARGN})
   if(ARG_ALLOCATION_COUNTER)
@@ -27,8 +28,8 @@ function(pointguard_add_gtest name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main pointguard::warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # "support/scratch_dir.h"
   list(LENGTH ARG_SOURCES n_sources)
+  pointguard_precompile_headers(${name} <gtest/gtest.h> ${ARG_PCH})
   if(n_sources GREATER 2)
-    pointguard_precompile_headers(${name} <gtest/gtest.h> ${ARG_PCH})
     # Through a PCH, GCC 12 reports its known false positives in std::string's inlined copies
     # (`std::string(dir) + "/file"` at -O2) as if they were the test's code. The libraries keep
     # both warnings; ASan checks the tests' bounds at run time (make asan).
