@@ -18,6 +18,7 @@
 namespace {
 
 using pointguard::control::Capsule;
+using pointguard::control::RotationFromZ;
 using pointguard::control::Sphere;
 using Eigen::Vector3d;
 
@@ -74,7 +75,7 @@ struct FclShapes {
     auto frame = [](const Capsule& c) {
       fcl::Transform3d X = fcl::Transform3d::Identity();
       X.translation() = 0.5 * (c.a + c.b);
-      X.linear() = Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), c.b - c.a).toRotationMatrix();
+      X.linear() = RotationFromZ(c.b - c.a);
       return X;
     };
     for (int i = 0; i < kPairs; ++i) {
